@@ -1,0 +1,91 @@
+// A scenario: everything a run needs, as plain validated definitions
+// (Box2D-style defs with defaults, validated when made; STYLE.md 6).
+// scenes/ loads it from TOML; API users fill it in code.
+#pragma once
+
+#include "levelice/engine/ship_model.hpp"
+#include "levelice/ice/properties.hpp"
+
+#include <string>
+#include <vector>
+
+namespace levelice {
+
+/// The initial intact ice: a straight edge across the ship's track, inclined
+/// so that the first contact is not laterally symmetric (MODEL.md §3).
+/// Keys: "ice_sheet.<name>".
+struct IceSheetSpec {
+  double node_spacing = 0.1;     ///< Delta, m (discretization length, Fig. 18)
+  double edge_distance = 2.0;    ///< from the stem to the edge on the ship's track at t = 0, m
+  double edge_angle = 0.17453292519943295;  ///< inclination of the edge to the normal of the track, rad (10 deg)
+  double half_width = 1000.0;    ///< the edge extends this far either side of the track, m
+  void validate(const std::string& where) const;
+};
+
+/// Initial ship state.  Keys: "initial.<name>".
+struct InitialState {
+  double x = 0, y = 0, heading = 0;   ///< m, m, rad
+  double u = 0, v = 0, r = 0;         ///< m/s, m/s, rad/s
+  void validate(const std::string& where) const;
+};
+
+/// Control inputs.  Keys: "controls.<name>".
+struct ControlSpec {
+  double propulsion = 1.0;      ///< power fraction k in [0, 1]
+  double rudder = 0.0;          ///< rudder angle before the step, rad (+ to port)
+  double rudder_step_time = -1; ///< time of the rudder step, s (< 0: none)
+  double rudder_step_angle = 0; ///< rudder angle after the step, rad
+  /// Heading autopilot (MODEL.md §10.4): rudder = clamp(-kp (psi - psi_ref) - kd r)
+  /// while active (before the rudder step, if any).
+  bool autopilot = false;
+  double autopilot_heading = 0; ///< psi_ref, rad
+  double autopilot_kp = 4.0;    ///< rad of rudder per rad of heading error
+  double autopilot_kd = 40.0;   ///< rad of rudder per rad/s of yaw rate
+  void validate(const std::string& where, double max_rudder) const;
+};
+
+/// How the ship moves.  Keys: "motion.<name>".
+struct MotionSpec {
+  enum class Mode { free, towed };
+  Mode mode = Mode::free;
+  /// towed: the ship moves at this constant surge speed along its initial
+  /// heading, with v = r = 0 (a model-basin towing test), m/s
+  double towed_speed = 5.0;
+  void validate(const std::string& where) const;
+};
+
+/// The Newmark stepper (MODEL.md §8).  Keys: "stepper.<name>".
+struct StepperOptions {
+  double dt = 0.005;             ///< delta t, s
+  double tolerance = 1e-3;       ///< epsilon of Eq. 35
+  int max_iterations = 30;       ///< per step
+  bool coriolis = true;          ///< add the Coriolis-centripetal terms (MODEL.md §8 Decision)
+  bool locate_breaks = true;     ///< place bending failures inside the step (MODEL.md §8)
+  void validate(const std::string& where) const;
+};
+
+/// Run length and outputs.  Keys: "run.<name>".
+struct RunOptions {
+  double duration = 300.0;       ///< simulated time, s
+  double steady_from = 100.0;    ///< start of the steady window for means, s
+  int record_every = 1;          ///< record every N-th step
+  void validate(const std::string& where) const;
+};
+
+struct Scenario {
+  std::string name = "scenario";
+  std::string source;            ///< file it was loaded from, if any
+  ShipModel ship;
+  IceProperties ice;
+  WaterProperties water;
+  IceSheetSpec sheet;
+  InitialState initial;
+  ControlSpec controls;
+  MotionSpec motion;
+  StepperOptions stepper;
+  RunOptions run;
+  /// Validates every part; throws the first InputError, naming `source`.
+  void validate() const;
+};
+
+}  // namespace levelice

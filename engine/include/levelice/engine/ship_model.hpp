@@ -1,0 +1,95 @@
+// The ship model (MODEL.md §2, §6-8): what the ship is, immutable after
+// validation (STYLE.md 1).  Its state (pose, velocity) lives in ShipState.
+//
+// Defaults are the paper's Table 2 values for AHTS/IB Tor Viking II; values
+// the paper does not give are Decisions documented in the ship file
+// scenes/ships/tor_viking_ii.toml.
+#pragma once
+
+#include "levelice/ice/geometry.hpp"
+#include "levelice/ice/hull.hpp"
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+namespace levelice {
+
+using Mat3 = Eigen::Matrix3d;
+
+/// Rigid-body mass and 3-DOF added mass (Eq. 12-13).  Keys: "mass.<name>".
+struct MassProperties {
+  double mass = 5.79e6;      ///< M, kg
+  double inertia_zz = 2.07e9;///< I66, kg m^2
+  double a11 = 8.79e5;       ///< A11, kg
+  double a22 = 5.55e6;       ///< A22, kg
+  double a66 = 1.02e9;       ///< A66, kg m^2
+  double a26 = 1.77e7;       ///< A26 = A62, kg m
+
+  /// M + A (Eq. 12-13).
+  Mat3 total() const;
+  /// Throws InputError unless mass, inertia > 0, added masses >= 0 and M + A
+  /// is symmetric positive definite.
+  void validate(const std::string& where) const;
+};
+
+/// Propeller(s): net thrust Tnet(u) of Eq. 16.  Keys: "propulsion.<name>".
+struct PropulsionParams {
+  double bollard_pull = 202e3 * 9.81;   ///< TB, N (202 t)
+  double open_water_speed = 16.4 * 1852.0 / 3600.0;  ///< vow, m/s (16.4 kn)
+  double diameter = 4.1;                ///< Dp, m
+  int count = 2;                        ///< number of propellers (Tor Viking II: 2)
+  double power = 13.44e6;               ///< PD, W (reported only)
+  double wake_fraction = 0.0;           ///< w: inflow speed at the propellers u(1-w)
+  void validate(const std::string& where) const;
+};
+
+/// Rudders (Eq. 17-20).  Keys: "rudder.<name>".
+struct RudderParams {
+  int count = 2;                 ///< rudders, one behind each propeller
+  double area = 0.0;             ///< Ar, total movable area of all rudders, m^2
+  double aspect_ratio = 1.5;     ///< Lambda = span^2 / area of one rudder, -
+  double x = -37.6;              ///< xr, longitudinal position in B (< 0: aft), m
+  double max_angle = 0.7853981633974483;  ///< full rudder angle, rad (45 deg)
+  double drag_cd0 = 0.013;       ///< profile drag coefficient at zero angle, -
+  /// fraction of the propeller slipstream's extra dynamic pressure the
+  /// rudder sees (1: fully in the far slipstream), -
+  double slipstream_factor = 1.0;
+  /// flow-straightening factor for the local sway velocity at the rudder
+  /// (0: rudder sees no drift; 1: full geometric drift angle), -
+  double flow_straightening = 0.5;
+  void validate(const std::string& where) const;
+};
+
+/// Water forces (Eq. 21-23).  Keys: "water_forces.<name>".
+struct WaterForceParams {
+  double crossflow_cd = 0.74;    ///< CD(x) (Hoerner, B/2T = 1.38), uniform along the hull
+  double draught = 6.5;          ///< D(x) = T, uniform (sectional draught), m
+  double x_aft = -39.5;          ///< integration range of Eq. 22-23 in B, m
+  double x_fwd = 37.6;
+  double wetted_surface = 1832.78;  ///< S, m^2 (Eq. 21)
+  double waterline_length = 85.02;  ///< LWL, m (Eq. 14-15, Eq. 21 Rn)
+  void validate(const std::string& where) const;
+};
+
+/// Main dimensions used by Lindqvist's formula and reported.
+struct MainDimensions {
+  double lpp = 75.20, lwl = 85.02, beam = 18.0, draught = 6.5;
+  double stem_angle = 0.4363323129985824;      ///< phi at the stem, rad (Decision: 25 deg)
+  double entrance_angle = 0.5235987755982988;  ///< alpha, waterline entrance, rad (Decision: 30 deg)
+  void validate(const std::string& where) const;
+};
+
+/// Everything that is the ship.
+struct ShipModel {
+  std::string name = "ship";
+  MainDimensions dims;
+  MassProperties mass;
+  PropulsionParams propulsion;
+  RudderParams rudder;
+  WaterForceParams water;
+  std::optional<Hull> hull;   ///< waterline with slope angles (required to run)
+  void validate(const std::string& where) const;
+};
+
+}  // namespace levelice

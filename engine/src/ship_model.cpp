@@ -1,0 +1,138 @@
+// The ship model: M + A (Eq. 12-13) and the validation of every part
+// (STYLE.md 6: bad input fails when the definition is made, naming the file,
+// the dotted key and the allowed range).
+#include "levelice/engine/ship_model.hpp"
+
+#include "levelice/error.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace levelice {
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+std::string deg(double rad) { return fmt(rad * 180.0 / std::numbers::pi); }
+
+void finite(double v, const std::string& where, const std::string& key, const char* unit) {
+  require(std::isfinite(v), where, key,
+          std::string("must be a finite number") + unit + " (got " + fmt(v) + ")");
+}
+
+void positive(double v, const std::string& where, const std::string& key, const char* unit) {
+  require(std::isfinite(v) && v > 0, where, key,
+          std::string("must be > 0") + unit + " (got " + fmt(v) + ")");
+}
+
+void non_negative(double v, const std::string& where, const std::string& key, const char* unit) {
+  require(std::isfinite(v) && v >= 0, where, key,
+          std::string("must be >= 0") + unit + " (got " + fmt(v) + ")");
+}
+
+void in_closed(double v, double lo, double hi, const std::string& where, const std::string& key) {
+  require(std::isfinite(v) && v >= lo && v <= hi, where, key,
+          "must be in [" + fmt(lo) + ", " + fmt(hi) + "] (got " + fmt(v) + ")");
+}
+
+/// angle in (lo, hi] (or (lo, hi) when open_hi), given in rad, reported in deg
+void angle_in(double v, double lo, double hi, bool open_hi, const std::string& where,
+              const std::string& key) {
+  const bool ok = std::isfinite(v) && v > lo && (open_hi ? v < hi : v <= hi);
+  require(ok, where, key,
+          "must be in (" + deg(lo) + ", " + deg(hi) + (open_hi ? ")" : "]") + " deg (got " +
+              (std::isfinite(v) ? deg(v) : fmt(v)) + " deg)");
+}
+
+}  // namespace
+
+Mat3 MassProperties::total() const {
+  Mat3 m;
+  m << mass + a11, 0.0, 0.0,
+       0.0, mass + a22, a26,
+       0.0, a26, inertia_zz + a66;
+  return m;
+}
+
+void MassProperties::validate(const std::string& where) const {
+  positive(mass, where, "mass.mass", " kg");
+  positive(inertia_zz, where, "mass.inertia_zz", " kg m^2");
+  non_negative(a11, where, "mass.a11", " kg");
+  non_negative(a22, where, "mass.a22", " kg");
+  non_negative(a66, where, "mass.a66", " kg m^2");
+  finite(a26, where, "mass.a26", " kg m");
+  // M + A is symmetric by construction (A62 = A26); positive definite needs
+  // (M + A22)(I66 + A66) > A26^2.  LLT fails exactly when it is not.
+  const Mat3 total_mass = total();
+  const Eigen::LLT<Mat3> llt(total_mass);
+  const double limit = std::sqrt((mass + a22) * (inertia_zz + a66));
+  require(llt.info() == Eigen::Success, where, "mass",
+          "M + A must be symmetric positive definite: |mass.a26| must be < sqrt((mass + a22) "
+          "(inertia_zz + a66)) = " +
+              fmt(limit) + " kg m (got a26 = " + fmt(a26) + ")");
+}
+
+void PropulsionParams::validate(const std::string& where) const {
+  positive(bollard_pull, where, "propulsion.bollard_pull", " N");
+  positive(open_water_speed, where, "propulsion.open_water_speed", " m/s");
+  positive(diameter, where, "propulsion.diameter", " m");
+  require(count >= 1, where, "propulsion.count",
+          "must be >= 1 (got " + std::to_string(count) + ")");
+  non_negative(power, where, "propulsion.power", " W");
+  require(std::isfinite(wake_fraction) && wake_fraction >= 0 && wake_fraction < 1, where,
+          "propulsion.wake_fraction", "must be in [0, 1) (got " + fmt(wake_fraction) + ")");
+}
+
+void RudderParams::validate(const std::string& where) const {
+  require(count >= 0, where, "rudder.count", "must be >= 0 (got " + std::to_string(count) + ")");
+  non_negative(area, where, "rudder.area", " m^2");
+  require(area == 0 || count >= 1, where, "rudder.count",
+          "must be >= 1 when rudder.area > 0 (got " + std::to_string(count) + ")");
+  positive(aspect_ratio, where, "rudder.aspect_ratio", "");
+  finite(x, where, "rudder.x", " m");
+  angle_in(max_angle, 0.0, std::numbers::pi / 2, false, where, "rudder.max_angle");
+  non_negative(drag_cd0, where, "rudder.drag_cd0", "");
+  in_closed(slipstream_factor, 0.0, 1.0, where, "rudder.slipstream_factor");
+  in_closed(flow_straightening, 0.0, 1.0, where, "rudder.flow_straightening");
+}
+
+void WaterForceParams::validate(const std::string& where) const {
+  non_negative(crossflow_cd, where, "water_forces.crossflow_cd", "");
+  positive(draught, where, "water_forces.draught", " m");
+  finite(x_aft, where, "water_forces.x_aft", " m");
+  finite(x_fwd, where, "water_forces.x_fwd", " m");
+  require(x_aft < x_fwd, where, "water_forces.x_fwd",
+          "must be > water_forces.x_aft = " + fmt(x_aft) + " m (got " + fmt(x_fwd) + ")");
+  positive(wetted_surface, where, "water_forces.wetted_surface", " m^2");
+  positive(waterline_length, where, "water_forces.waterline_length", " m");
+}
+
+void MainDimensions::validate(const std::string& where) const {
+  positive(lpp, where, "dims.lpp", " m");
+  positive(lwl, where, "dims.lwl", " m");
+  positive(beam, where, "dims.beam", " m");
+  positive(draught, where, "dims.draught", " m");
+  // Lindqvist uses tan(phi) and 1/tan(alpha), sin(alpha): phi < 90 deg, alpha > 0.
+  angle_in(stem_angle, 0.0, std::numbers::pi / 2, true, where, "dims.stem_angle");
+  angle_in(entrance_angle, 0.0, std::numbers::pi / 2, false, where, "dims.entrance_angle");
+}
+
+void ShipModel::validate(const std::string& where) const {
+  require(!name.empty(), where, "name", "must not be empty");
+  dims.validate(where);
+  mass.validate(where);
+  propulsion.validate(where);
+  rudder.validate(where);
+  water.validate(where);
+  // A Hull is validated when made (Hull::make); here it must only exist.
+  require(hull.has_value(), where, "hull.waterline", "is required");
+}
+
+}  // namespace levelice

@@ -1,0 +1,100 @@
+// The boundary of intact ice (MODEL.md §3): a polyline of ice nodes in the
+// earth frame E with intact ice on its LEFT (seen from above, walking from
+// head to tail).  Initially a straight line across the ship's track; as the
+// ship advances it becomes the cusped edge ahead of the bow and the walls of
+// the broken channel.
+//
+// Storage: a pool of nodes linked prev/next (insertion and removal are O(1),
+// ids stay valid while a node lives; freed ids are reused only after
+// release_freed()).  Every segment (node -> next) has a leaf in a Bullet
+// btDbvt (the broadphase index: the only Bullet type in the ice module, kept
+// behind this interface) so that the ice near the hull is found in
+// O(log n + k) however long the channel behind the ship grows.
+//
+// Long segments are allowed: a straight edge is kept as a few long segments
+// and refined to the spacing Delta only where the hull comes near
+// (refine()), on a grid of multiples of Delta from the segment's start, so
+// that refinement does not depend on when it happens.
+#pragma once
+
+#include "levelice/ice/geometry.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace levelice {
+
+class IceEdge {
+ public:
+  using NodeId = std::uint32_t;
+  static constexpr NodeId kNone = 0xffffffffu;
+
+  /// A straight edge from `from` to `to` (intact ice on the left of
+  /// from -> to), with node spacing `spacing` (m) used by refine().
+  IceEdge(const Vec2& from, const Vec2& to, double spacing);
+  /// A polyline (ice on its left), at least 2 points.
+  IceEdge(const std::vector<Vec2>& points, double spacing);
+  IceEdge(IceEdge&&) noexcept;
+  IceEdge& operator=(IceEdge&&) noexcept;
+  IceEdge(const IceEdge&);
+  IceEdge& operator=(const IceEdge&);
+  ~IceEdge();
+
+  double spacing() const { return spacing_; }
+  NodeId head() const { return head_; }
+  NodeId tail() const { return tail_; }
+  std::size_t node_count() const { return live_; }
+  /// Capacity of the node pool (ids are < this).
+  std::size_t pool_size() const { return nodes_.size(); }
+  bool alive(NodeId id) const { return id < nodes_.size() && nodes_[id].alive; }
+  const Vec2& position(NodeId id) const { return nodes_[id].p; }
+  NodeId next(NodeId id) const { return nodes_[id].next; }
+  NodeId prev(NodeId id) const { return nodes_[id].prev; }
+
+  /// Calls f(id) for every node whose outgoing segment (id -> next(id)) has a
+  /// bounding box overlapping `box` (a conservative test: broadphase).
+  void query_segments(const Box2& box, const std::function<void(NodeId)>& f) const;
+  /// Same, into a caller's buffer (sorted by id for a deterministic order).
+  void query_segments(const Box2& box, std::vector<NodeId>& out) const;
+
+  /// Subdivides every segment longer than 1.5 spacing where it runs through
+  /// `box`, at multiples of the spacing from the segment's start.
+  /// Returns the number of nodes added.
+  std::size_t refine(const Box2& box);
+
+  // -- editing (used by the break/clear commit) --------------------------
+  NodeId insert_after(NodeId id, const Vec2& p);
+  /// Removes a node that is neither head nor tail; its id becomes free after
+  /// release_freed().
+  void erase(NodeId id);
+  void move(NodeId id, const Vec2& p);
+  void release_freed();
+
+  /// All node positions from head to tail.
+  std::vector<Vec2> polyline() const;
+  /// Total length of the polyline, m.
+  double length() const;
+
+ private:
+  struct Node {
+    Vec2 p;
+    NodeId prev = kNone, next = kNone;
+    bool alive = false;
+  };
+  struct Index;  // the btDbvt, hidden from users of the header
+  NodeId alloc(const Vec2& p);
+  void update_leaf(NodeId id);   // segment id -> next(id)
+  void remove_leaf(NodeId id);
+  void build(const std::vector<Vec2>& points);
+
+  double spacing_;
+  std::vector<Node> nodes_;
+  std::vector<NodeId> free_, pending_free_;
+  NodeId head_ = kNone, tail_ = kNone;
+  std::size_t live_ = 0;
+  std::unique_ptr<Index> index_;
+};
+
+}  // namespace levelice

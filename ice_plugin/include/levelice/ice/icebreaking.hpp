@@ -1,0 +1,141 @@
+// Continuous icebreaking (paper Section 2, MODEL.md §4): contact detection
+// and force evaluation, pure functions of (hull pose, hull velocity, ice
+// edge).  Nothing here changes the ice: the stepper calls them several times
+// per step (the iteration of Eq. 35); bending failures and the edge update
+// are committed once per step by commit_step() (breaking.hpp).
+//
+// Design note -- one evaluation:
+//  1. find_contacts: the ice edge's broadphase gives the segments near the
+//     hull's box; every node strictly inside the hull polygon is in contact;
+//     a contact zone is a run of consecutive nodes inside (§4.1).  Its
+//     contact path (in B) is: where the edge enters the hull, the nodes
+//     inside, where it leaves.
+//  2. evaluate_icebreaking, per zone:
+//     - the depth profile of the path below each hull segment (the hull's
+//       inside is split between segments by the node bisectors, so a sharp
+//       stem is treated symmetrically, MODEL.md §10.5);
+//     - contact area on the sloped hull, A = int min(d/cos phi, h/sin phi) ds
+//       over the segment; for a triangular profile with depth Lc and base Lh
+//       this is exactly Eq. 3 (Lc tan phi <= h) and Eq. 4 (otherwise);
+//     - crushing Fcr = sigma_c A (Eq. 5), normal to the hull surface;
+//     - friction mu Fcr split by the relative velocity (Eq. 6-7);
+//     - FH, FV (Eq. 8-9); horizontal force on the hull -FH n - fH t;
+//     - icebreaking radius at the first and last contact nodes (Eq. 1-2),
+//       opening angle theta at the zone centre (§4.4 Decision), bending
+//       failure load Pf (Eq. 10).  The zone breaks when its FV >= Pf.
+//  3. resultants F1brk, F2brk in B and F6brk about B's origin (§4.10).
+#pragma once
+
+#include "levelice/ice/geometry.hpp"
+#include "levelice/ice/hull.hpp"
+#include "levelice/ice/ice_edge.hpp"
+#include "levelice/ice/properties.hpp"
+
+#include <vector>
+
+namespace levelice {
+
+/// A run of consecutive ice nodes inside the hull.
+struct ContactZone {
+  std::vector<IceEdge::NodeId> nodes;   ///< in edge order
+  /// contact path in B: entry point on the waterline, nodes, exit point
+  std::vector<Vec2> path_B;
+};
+
+struct ContactSet {
+  std::vector<ContactZone> zones;
+  std::size_t candidates = 0;   ///< segments the broadphase returned
+  std::size_t nodes_in_contact() const {
+    std::size_t n = 0;
+    for (const auto& z : zones) n += z.nodes.size();
+    return n;
+  }
+};
+
+/// Scratch buffers reused between calls (no allocation in the step loop).
+struct ContactScratch {
+  std::vector<IceEdge::NodeId> segments;
+  std::vector<IceEdge::NodeId> inside;
+};
+
+/// MODEL.md §4.1.  `pose` places the hull in E.
+ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose,
+                         ContactScratch* scratch = nullptr);
+
+/// The hull's box in E at `pose`.
+Box2 hull_box_earth(const Hull& hull, const Pose2& pose);
+
+/// Load of one zone on one hull segment.
+struct SegmentLoad {
+  std::size_t segment = 0;   ///< hull segment index
+  double area = 0;           ///< Ac on the sloped hull, m^2
+  double depth = 0;          ///< largest horizontal penetration Lc, m
+  double length = 0;         ///< length of the hull segment in contact Lh, m
+  Vec2 point_B{0, 0};        ///< where the load acts (on the waterline), B
+  double vn = 0, vt = 0;     ///< relative velocity, normal (into ice) and tangential, m/s
+  double crushing = 0;       ///< Fcr, N (Eq. 5)
+  double friction_h = 0;     ///< fH, N (Eq. 6), signed along +t of the relative velocity
+  double friction_v = 0;     ///< fV, N (Eq. 7)
+  double horizontal = 0;     ///< FH, N (Eq. 8)
+  double vertical = 0;       ///< FV, N (Eq. 9), on the ice, downwards
+  Vec2 force_B{0, 0};        ///< horizontal force on the hull, N, in B
+};
+
+/// Loads and bending check of one zone.
+struct ZoneLoad {
+  std::vector<SegmentLoad> segments;
+  double area = 0;            ///< m^2
+  double crushing = 0;        ///< sum Fcr, N
+  double vertical = 0;        ///< sum FV, N
+  Vec2 force_B{0, 0};         ///< N
+  double moment = 0;          ///< about B's origin, N m
+  double radius_first = 0;    ///< Rf, m (Eq. 1 at the first contact node)
+  double radius_last = 0;     ///< Rl, m
+  double opening_angle = 0;   ///< theta, rad (before clamping)
+  double failure_load = 0;    ///< Pf, N (Eq. 10)
+  Vec2 first_E{0, 0}, last_E{0, 0};  ///< first and last contact nodes, E
+  bool breaks() const { return vertical >= failure_load && failure_load > 0; }
+  double break_ratio() const { return failure_load > 0 ? vertical / failure_load : 0; }
+};
+
+struct IceLoads {
+  Vec3 tau = Vec3::Zero();      ///< (F1brk, F2brk, F6brk) in B
+  std::vector<ZoneLoad> zones;  ///< same order as ContactSet::zones
+  double area = 0;              ///< total contact area, m^2
+  /// max over zones of FV / Pf (>= 1: something breaks)
+  double max_break_ratio() const {
+    double m = 0;
+    for (const auto& z : zones) m = std::max(m, z.break_ratio());
+    return m;
+  }
+};
+
+/// Everything evaluation needs that does not change during a run.
+struct IceModel {
+  IceProperties ice;
+  WaterProperties water;
+  double char_length = 0;  ///< l of Eq. 2, m (computed by make())
+  static IceModel make(const IceProperties& ice, const WaterProperties& water);
+};
+
+/// MODEL.md §4.2-4.10 for every zone.  `nu` is the ship's velocity in B;
+/// `ice_velocity_E` the ice drift (m/s, E; zero for still ice).
+IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge& edge,
+                              const ContactSet& contacts, const Pose2& pose, const Twist2& nu,
+                              const Vec2& ice_velocity_E = Vec2::Zero());
+
+/// Eq. 3-4 as printed: contact area of a triangular penetration of depth Lc
+/// over a hull segment of length Lh with slope phi, ice thickness h.
+double contact_area_triangle(double lc, double lh, double phi, double h);
+
+/// Exact integral of min(d/cos phi, h/sin phi) over a piece of length `len`
+/// along which the depth d varies linearly from d0 to d1 (m^2).
+double contact_area_linear(double d0, double d1, double len, double phi, double h);
+
+/// Opening angle of intact ice (rad, in [0, 2 pi)) at node `centre` between the
+/// chords to the first edge points at distance >= radius on either side
+/// (MODEL.md §4.4 Decision).  Walks at most `max_nodes` each way.
+double opening_angle(const IceEdge& edge, IceEdge::NodeId centre, double radius,
+                     std::size_t max_nodes = 100000);
+
+}  // namespace levelice

@@ -1,0 +1,294 @@
+// Bending failure: wedge removal and crushed-ice clearing (MODEL.md §4.4,
+// §4.9).  See the design note in breaking.hpp.
+#include "levelice/ice/breaking.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace levelice {
+namespace {
+
+constexpr std::size_t kWalkLimit = 20000;   // nodes each way from the zone
+constexpr double kClearOffset = 1e-6;       // m outside the waterline
+
+bool inside_convex(const std::vector<Vec2>& poly, const Vec2& p) {
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (cross(poly[(i + 1) % n] - poly[i], p - poly[i]) <= 0) return false;
+  return true;
+}
+
+void append_arc(std::vector<Vec2>& out, const Vec2& c, double r, double a0, double span,
+                double spacing) {
+  const int n = std::max(1, static_cast<int>(std::ceil(span * r / spacing)));
+  for (int k = 0; k < n; ++k) {
+    const double a = a0 + span * k / n;
+    out.emplace_back(c.x() + r * std::cos(a), c.y() + r * std::sin(a));
+  }
+}
+
+void append_line(std::vector<Vec2>& out, const Vec2& a, const Vec2& b, double spacing) {
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / spacing)));
+  for (int k = 0; k < n; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / n));
+}
+
+struct Crossing {
+  std::size_t seg;   // window segment index (window[seg] -> window[seg+1])
+  double t;          // along the ice segment
+  double pos;        // position on D's boundary: edge index + fraction
+  Vec2 point;
+  bool entering;
+};
+
+}  // namespace
+
+std::vector<Vec2> wedge_polygon(const Vec2& c1, double r1, const Vec2& c2, double r2,
+                                double spacing) {
+  std::vector<Vec2> out;
+  const double pi = std::numbers::pi;
+  const double dist = (c2 - c1).norm();
+  if (dist < spacing || dist + std::min(r1, r2) <= std::max(r1, r2)) {
+    Vec2 c = r1 >= r2 ? c1 : c2;
+    double r = std::max(r1, r2);
+    if (dist < spacing) { c = 0.5 * (c1 + c2); r = std::max(r1, r2) + 0.5 * dist; }
+    append_arc(out, c, r, 0.0, 2 * pi, spacing);
+    return out;
+  }
+  const Vec2 u = (c2 - c1) / dist;
+  const double au = std::atan2(u.y(), u.x());
+  const double g = std::acos(std::clamp((r1 - r2) / dist, -1.0, 1.0));
+  auto on = [](const Vec2& c, double r, double a) {
+    return Vec2(c.x() + r * std::cos(a), c.y() + r * std::sin(a));
+  };
+  append_arc(out, c2, r2, au - g, 2 * g, spacing);
+  append_line(out, on(c2, r2, au + g), on(c1, r1, au + g), spacing);
+  append_arc(out, c1, r1, au + g, 2 * pi - 2 * g, spacing);
+  append_line(out, on(c1, r1, au - g), on(c2, r2, au - g), spacing);
+  return out;
+}
+
+double remove_wedge(IceEdge& edge, IceEdge::NodeId start, const Vec2& c1, double r1,
+                    const Vec2& c2, double r2, std::vector<Vec2>* piece,
+                    std::size_t* far_conflicts) {
+  using NodeId = IceEdge::NodeId;
+  const double spacing = edge.spacing();
+  const std::vector<Vec2> D = wedge_polygon(c1, r1, c2, r2, spacing);
+  const std::size_t N = D.size();
+  const double Nd = static_cast<double>(N);
+  Box2 dbox;
+  for (const Vec2& p : D) dbox.expand(p);
+
+  // segments that touch D (exact test after the broadphase)
+  std::vector<NodeId> cand;
+  edge.query_segments(dbox, cand);
+  auto seg_hits_D = [&](NodeId id) {
+    const NodeId nx = edge.next(id);
+    if (nx == IceEdge::kNone) return false;
+    const Vec2 a = edge.position(id), b = edge.position(nx);
+    if (inside_convex(D, a) || inside_convex(D, b)) return true;
+    for (std::size_t e = 0; e < N; ++e) {
+      const Vec2 p = D[e], q = D[(e + 1) % N];
+      const double d1 = cross(q - p, a - p), d2 = cross(q - p, b - p);
+      const double d3 = cross(b - a, p - a), d4 = cross(b - a, q - a);
+      if ((d1 > 0) != (d2 > 0) && (d3 > 0) != (d4 > 0)) return true;
+    }
+    return false;
+  };
+  std::vector<NodeId> hits;
+  for (NodeId id : cand)
+    if (seg_hits_D(id)) hits.push_back(id);   // sorted (cand is)
+  if (hits.empty()) return 0;
+
+  // window: walk both ways from start until every hit segment is inside it
+  std::vector<NodeId> back, fwd;  // back: nodes before start (nearest first)
+  auto is_hit = [&](NodeId id) { return std::binary_search(hits.begin(), hits.end(), id); };
+  std::size_t found = is_hit(start) ? 1 : 0;
+  NodeId b = start, f = start;
+  for (std::size_t step = 0; step < kWalkLimit && found < hits.size(); ++step) {
+    const NodeId pb = edge.prev(b), nf = edge.next(f);
+    if (pb == IceEdge::kNone && nf == IceEdge::kNone) break;
+    if (pb != IceEdge::kNone) { b = pb; back.push_back(b); if (is_hit(b)) ++found; }
+    if (nf != IceEdge::kNone) { f = nf; fwd.push_back(f); if (is_hit(f)) ++found; }
+  }
+  if (found < hits.size() && far_conflicts) ++*far_conflicts;
+  // one node more each side, so that both window ends lie outside D
+  if (edge.prev(b) != IceEdge::kNone) back.push_back(edge.prev(b));
+  if (edge.next(f) != IceEdge::kNone) fwd.push_back(edge.next(f));
+  std::vector<NodeId> win(back.rbegin(), back.rend());
+  win.push_back(start);
+  win.insert(win.end(), fwd.begin(), fwd.end());
+  if (inside_convex(D, edge.position(win.front())) || inside_convex(D, edge.position(win.back())))
+    return 0;  // the edge ends inside the wedge: leave it (cannot happen far from the ends)
+
+  // crossings of window segments with D's boundary, in edge order
+  std::vector<Crossing> xs;
+  for (std::size_t i = 0; i + 1 < win.size(); ++i) {
+    if (!is_hit(win[i])) continue;
+    const Vec2 a = edge.position(win[i]), bb = edge.position(win[i + 1]);
+    const Vec2 d = bb - a;
+    for (std::size_t e = 0; e < N; ++e) {
+      const Vec2 p = D[e], q = D[(e + 1) % N];
+      const Vec2 ed = q - p;
+      const double den = cross(d, ed);
+      if (std::abs(den) < 1e-300) continue;
+      const Vec2 w = p - a;
+      const double t = cross(w, ed) / den, s = cross(w, d) / den;
+      if (t < 0 || t >= 1 || s < 0 || s >= 1) continue;
+      xs.push_back({i, t, static_cast<double>(e) + s, a + t * d, cross(ed, d) > 0});
+    }
+  }
+  std::sort(xs.begin(), xs.end(), [](const Crossing& x, const Crossing& y) {
+    return x.seg != y.seg ? x.seg < y.seg : x.t < y.t;
+  });
+  if (xs.empty()) return 0;
+
+  // new sequence: kept window nodes (id) and new points (kNone)
+  struct Item { NodeId id; Vec2 p; };
+  std::vector<Item> seq;
+  std::vector<Vec2> old_path, new_path;   // between the first entry and the last exit
+  std::size_t next_node = 0;              // next window node to emit
+  std::size_t cur = 0;
+  bool any = false;
+  while (cur < xs.size()) {
+    const Crossing& c = xs[cur];
+    if (!c.entering) { ++cur; continue; }  // inconsistent (touching): skip
+    // exit: the next crossing clockwise along D among later exits
+    std::size_t best = xs.size();
+    double best_d = 1e300;
+    for (std::size_t k = cur + 1; k < xs.size(); ++k) {
+      if (xs[k].entering) continue;
+      double dcw = std::fmod(c.pos - xs[k].pos + 2.0 * Nd, Nd);
+      if (dcw <= 0) dcw += Nd;
+      if (dcw < best_d) { best_d = dcw; best = k; }
+    }
+    if (best == xs.size()) break;
+    const Crossing& x = xs[best];
+    for (; next_node <= c.seg; ++next_node) {
+      const Vec2 p = edge.position(win[next_node]);
+      seq.push_back({win[next_node], p});
+      if (any) { old_path.push_back(p); new_path.push_back(p); }
+    }
+    any = true;
+    // the old edge from c to x (what is removed)
+    old_path.push_back(c.point);
+    for (std::size_t k = c.seg + 1; k <= x.seg; ++k) old_path.push_back(edge.position(win[k]));
+    old_path.push_back(x.point);
+    // the new edge: c, D's vertices clockwise from c to x, x
+    const std::size_t seq_c = seq.size();
+    seq.push_back({IceEdge::kNone, c.point});
+    long k = static_cast<long>(std::floor(c.pos));
+    if (static_cast<double>(k) == c.pos) --k;
+    const long Nl = static_cast<long>(N);
+    for (std::size_t guard = 0; guard <= N; ++guard, --k) {
+      const long km = ((k % Nl) + Nl) % Nl;
+      double dk = std::fmod(c.pos - static_cast<double>(km) + 2.0 * Nd, Nd);
+      if (dk <= 0) dk += Nd;
+      if (dk >= best_d) break;
+      const Vec2& v = D[static_cast<std::size_t>(km)];
+      if ((v - c.point).norm() < 0.5 * spacing || (v - x.point).norm() < 0.5 * spacing) continue;
+      seq.push_back({IceEdge::kNone, v});
+    }
+    seq.push_back({IceEdge::kNone, x.point});
+    for (std::size_t q = seq_c; q < seq.size(); ++q) new_path.push_back(seq[q].p);
+    next_node = x.seg + 1;
+    cur = best + 1;
+    // an old node just before c, closer than spacing/2, is dropped
+    if (seq_c >= 2 && seq[seq_c - 1].id != IceEdge::kNone && seq[seq_c - 1].id != win.front() &&
+        (seq[seq_c - 1].p - c.point).norm() < 0.5 * spacing)
+      seq.erase(seq.begin() + static_cast<long>(seq_c) - 1);
+  }
+  if (!any) return 0;
+  for (; next_node < win.size(); ++next_node) {
+    Item it{win[next_node], edge.position(win[next_node])};
+    // an old node just after an exit point, closer than spacing/2, is dropped
+    if (!seq.empty() && seq.back().id == IceEdge::kNone && next_node + 1 < win.size() &&
+        (it.p - seq.back().p).norm() < 0.5 * spacing)
+      continue;
+    seq.push_back(it);
+  }
+
+  // area between the old and the new edge, and the outline of the piece
+  std::vector<Vec2> outline = old_path;
+  for (std::size_t i = new_path.size() - 1; i-- > 1;) outline.push_back(new_path[i]);
+  double twice = 0;
+  for (std::size_t i = 0; i < outline.size(); ++i)
+    twice += cross(outline[i], outline[(i + 1) % outline.size()]);
+  if (piece) *piece = outline;
+
+  // apply: erase the window nodes not kept, insert the new points in order
+  std::vector<NodeId> kept;
+  for (const Item& it : seq)
+    if (it.id != IceEdge::kNone) kept.push_back(it.id);
+  std::sort(kept.begin(), kept.end());
+  for (std::size_t i = 1; i + 1 < win.size(); ++i)
+    if (!std::binary_search(kept.begin(), kept.end(), win[i])) edge.erase(win[i]);
+  NodeId last = win.front();
+  for (std::size_t i = 1; i < seq.size(); ++i) {
+    if (seq[i].id != IceEdge::kNone) last = seq[i].id;
+    else last = edge.insert_after(last, seq[i].p);
+  }
+  return 0.5 * std::abs(twice);
+}
+
+std::size_t clear_crushed_ice(IceEdge& edge, const Hull& hull, const ContactSet& contacts,
+                              const Pose2& pose, const Twist2& nu, const Vec2& ice_velocity_E) {
+  const Vec2 v_ice_B = pose.rotate_to_body(ice_velocity_E);
+  std::size_t moved = 0;
+  for (const ContactZone& z : contacts.zones) {
+    for (IceEdge::NodeId id : z.nodes) {
+      if (!edge.alive(id)) continue;
+      const Vec2 p_B = pose.to_body(edge.position(id));
+      if (!hull.contains(p_B)) continue;
+      const std::size_t j = hull.nearest_segment(p_B);
+      const HullSegment& s = hull.segment(j);
+      if ((nu.point_velocity(p_B) - v_ice_B).dot(s.n) > 0) continue;  // still pressing
+      Vec2 q = hull.closest_boundary_point(p_B) + kClearOffset * s.n;
+      for (int k = 0; k < 4 && hull.contains(q); ++k) q += 10 * kClearOffset * s.n;
+      edge.move(id, pose.to_earth(q));
+      ++moved;
+    }
+  }
+  return moved;
+}
+
+CommitStats commit_step(IceEdge& edge, const IceModel& model, const Hull& hull,
+                        const ContactSet& contacts, const IceLoads& loads, const Pose2& pose,
+                        const Twist2& nu, double time, std::vector<BreakEvent>* events,
+                        const Vec2& ice_velocity_E) {
+  (void)model;
+  CommitStats st;
+  for (std::size_t k = 0; k < contacts.zones.size(); ++k) {
+    const ZoneLoad& zl = loads.zones[k];
+    if (!zl.breaks()) continue;
+    const ContactZone& z = contacts.zones[k];
+    // a live node of the zone to start from (a previous wedge may have taken it)
+    IceEdge::NodeId start = IceEdge::kNone;
+    for (IceEdge::NodeId id : z.nodes)
+      if (edge.alive(id) && (edge.position(id) - zl.first_E).norm() <= zl.radius_first * 0.999 + 1e-12) {
+        start = id;
+        break;
+      }
+    if (start == IceEdge::kNone) continue;
+    BreakEvent ev;
+    ev.area = remove_wedge(edge, start, zl.first_E, zl.radius_first, zl.last_E, zl.radius_last,
+                           events ? &ev.piece_E : nullptr, &st.far_conflicts);
+    if (ev.area <= 0) continue;
+    ev.time = time;
+    ev.centre_E = 0.5 * (zl.first_E + zl.last_E);
+    ev.radius_first = zl.radius_first;
+    ev.radius_last = zl.radius_last;
+    ev.opening_angle = zl.opening_angle;
+    ev.vertical_force = zl.vertical;
+    ev.failure_load = zl.failure_load;
+    ev.zone_nodes = z.nodes.size();
+    ++st.breaks;
+    st.area_removed += ev.area;
+    if (events) events->push_back(std::move(ev));
+  }
+  st.cleared_nodes = clear_crushed_ice(edge, hull, contacts, pose, nu, ice_velocity_E);
+  edge.release_freed();
+  return st;
+}
+
+}  // namespace levelice

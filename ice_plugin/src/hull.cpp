@@ -1,0 +1,168 @@
+// Hull waterline polygon: validation and point queries (MODEL.md §3).
+#include "levelice/ice/hull.hpp"
+
+#include "levelice/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+namespace levelice {
+namespace {
+
+constexpr double kBoundaryTol = 1e-9;  // m: closer than this to the waterline = on it
+
+std::string point_str(const Vec2& p) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "(" << p.x() << ", " << p.y() << ")";
+  return s.str();
+}
+
+// proper or touching intersection of segments [a,b] and [c,d]
+bool segments_intersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
+  const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
+    return true;
+  auto on_seg = [](const Vec2& p, const Vec2& q, const Vec2& r) {  // r on [p,q], collinear
+    return std::min(p.x(), q.x()) <= r.x() && r.x() <= std::max(p.x(), q.x()) &&
+           std::min(p.y(), q.y()) <= r.y() && r.y() <= std::max(p.y(), q.y());
+  };
+  return (d1 == 0 && on_seg(a, b, c)) || (d2 == 0 && on_seg(a, b, d)) ||
+         (d3 == 0 && on_seg(c, d, a)) || (d4 == 0 && on_seg(c, d, b));
+}
+
+double segment_distance_sq(const HullSegment& s, const Vec2& p, double* along = nullptr) {
+  const double t = std::clamp((p - s.a).dot(s.t), 0.0, s.length);
+  if (along) *along = t;
+  return (p - (s.a + t * s.t)).squaredNorm();
+}
+
+}  // namespace
+
+Hull Hull::make(const std::vector<Vec2>& points, const std::vector<double>& slopes_rad,
+                const std::string& where, const std::string& key) {
+  require(points.size() == slopes_rad.size(), where, key,
+          "needs one slope angle per node (" + std::to_string(points.size()) + " nodes, " +
+              std::to_string(slopes_rad.size()) + " slopes)");
+  for (std::size_t i = 0; i < points.size(); ++i)
+    require(points[i].allFinite(), where, key, "node " + std::to_string(i) + " is not finite");
+  require(points.size() >= 2 && (points.front() - points.back()).norm() <= 1e-9, where, key,
+          "is not closed: the last node must repeat the first (first " +
+              (points.empty() ? std::string("none") : point_str(points.front())) + ", last " +
+              (points.empty() ? std::string("none") : point_str(points.back())) + ")");
+  Hull h;
+  h.nodes_.assign(points.begin(), points.end() - 1);
+  h.slopes_.assign(slopes_rad.begin(), slopes_rad.end() - 1);
+  const std::size_t n = h.nodes_.size();
+  require(n >= 3, where, key,
+          "needs at least 3 distinct nodes (got " + std::to_string(n) + ")");
+  for (std::size_t i = 0; i < n; ++i) {
+    const double phi = h.slopes_[i];
+    require(std::isfinite(phi) && phi > 0 && phi <= std::numbers::pi / 2 + 1e-12, where, key,
+            "slope angle of node " + std::to_string(i) + " must be in (0, 90] deg (got " +
+                std::to_string(phi * 180 / std::numbers::pi) + ")");
+    require((h.nodes_[(i + 1) % n] - h.nodes_[i]).norm() > 1e-9, where, key,
+            "nodes " + std::to_string(i) + " and " + std::to_string((i + 1) % n) +
+                " coincide at " + point_str(h.nodes_[i]));
+  }
+  // simple polygon: no two non-adjacent segments touch
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (j == i + 1 || (i == 0 && j == n - 1)) continue;
+      if (segments_intersect(h.nodes_[i], h.nodes_[(i + 1) % n], h.nodes_[j],
+                             h.nodes_[(j + 1) % n]))
+        throw InputError(where, key,
+                         "intersects itself: segment " + std::to_string(i) + " " +
+                             point_str(h.nodes_[i]) + "-" + point_str(h.nodes_[(i + 1) % n]) +
+                             " crosses segment " + std::to_string(j) + " " +
+                             point_str(h.nodes_[j]) + "-" + point_str(h.nodes_[(j + 1) % n]));
+    }
+  }
+  // orientation: counter-clockwise = positive shoelace area
+  double twice_area = 0;
+  for (std::size_t i = 0; i < n; ++i) twice_area += cross(h.nodes_[i], h.nodes_[(i + 1) % n]);
+  require(twice_area > 0, where, key,
+          "must run counter-clockwise seen from above (x forward, y to port); this one runs "
+          "clockwise");
+  h.area_ = 0.5 * twice_area;
+  h.segments_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    HullSegment& s = h.segments_[i];
+    s.a = h.nodes_[i];
+    s.b = h.nodes_[(i + 1) % n];
+    s.length = (s.b - s.a).norm();
+    s.t = (s.b - s.a) / s.length;
+    s.n = Vec2(s.t.y(), -s.t.x());
+    s.slope = 0.5 * (h.slopes_[i] + h.slopes_[(i + 1) % n]);
+    s.sin_phi = std::sin(s.slope);
+    s.cos_phi = std::cos(s.slope);
+    s.tan_phi = std::tan(s.slope);
+    h.bounds_.expand(s.a);
+    h.radius_ = std::max(h.radius_, s.a.norm());
+  }
+  constexpr std::size_t kBands = 64;
+  h.band_y0_ = h.bounds_.lo.y();
+  h.band_h_ = (h.bounds_.hi.y() - h.bounds_.lo.y()) / kBands;
+  h.bands_.assign(kBands, {});
+  for (std::size_t j = 0; j < n; ++j) {
+    const HullSegment& s = h.segments_[j];
+    const double ylo = std::min(s.a.y(), s.b.y()) - 2 * kBoundaryTol;
+    const double yhi = std::max(s.a.y(), s.b.y()) + 2 * kBoundaryTol;
+    const long b0 = std::max(0L, static_cast<long>(std::floor((ylo - h.band_y0_) / h.band_h_)));
+    const long b1 = std::min(static_cast<long>(kBands) - 1,
+                             static_cast<long>(std::floor((yhi - h.band_y0_) / h.band_h_)));
+    for (long b = b0; b <= b1; ++b) h.bands_[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(j));
+  }
+  h.bisectors_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 in0 = -h.segments_[(i + n - 1) % n].n, in1 = -h.segments_[i].n;
+    Vec2 b = in0 + in1;
+    h.bisectors_[i] = b.norm() > 1e-12 ? Vec2(b.normalized()) : Vec2(h.segments_[i].t);
+  }
+  return h;
+}
+
+bool Hull::contains(const Vec2& p) const {
+  if (p.x() <= bounds_.lo.x() || p.x() >= bounds_.hi.x() || p.y() <= bounds_.lo.y() ||
+      p.y() >= bounds_.hi.y())
+    return false;
+  bool inside = false;
+  double min_d2 = std::numeric_limits<double>::infinity();
+  const long nb = static_cast<long>(bands_.size());
+  const long band = std::clamp(static_cast<long>(std::floor((p.y() - band_y0_) / band_h_)), 0L, nb - 1);
+  for (std::uint32_t j : bands_[static_cast<std::size_t>(band)]) {
+    const HullSegment& s = segments_[j];
+    const Vec2& a = s.a;
+    const Vec2& b = s.b;
+    if ((a.y() > p.y()) != (b.y() > p.y())) {
+      const double x_cross = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+      if (p.x() < x_cross) inside = !inside;
+    }
+    min_d2 = std::min(min_d2, segment_distance_sq(s, p));
+  }
+  return inside && min_d2 > kBoundaryTol * kBoundaryTol;
+}
+
+std::size_t Hull::nearest_segment(const Vec2& p, double* distance) const {
+  std::size_t best = 0;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < segments_.size(); ++j) {
+    const double d2 = segment_distance_sq(segments_[j], p);
+    if (d2 < best_d2) { best_d2 = d2; best = j; }
+  }
+  if (distance) *distance = std::sqrt(best_d2);
+  return best;
+}
+
+Vec2 Hull::closest_boundary_point(const Vec2& p) const {
+  const HullSegment& s = segments_[nearest_segment(p)];
+  double along = 0;
+  segment_distance_sq(s, p, &along);
+  return s.a + along * s.t;
+}
+
+}  // namespace levelice

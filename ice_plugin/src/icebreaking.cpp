@@ -1,0 +1,298 @@
+// Contact detection and icebreaking force evaluation (MODEL.md §4.1-4.10).
+// See the design note in icebreaking.hpp.
+#include "levelice/ice/icebreaking.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <numbers>
+
+namespace levelice {
+
+IceModel IceModel::make(const IceProperties& ice, const WaterProperties& water) {
+  IceModel m;
+  m.ice = ice;
+  m.water = water;
+  m.char_length = characteristic_length(ice, water);
+  return m;
+}
+
+Box2 hull_box_earth(const Hull& hull, const Pose2& pose) {
+  const Box2& b = hull.bounds();
+  Box2 out;
+  out.expand(pose.to_earth({b.lo.x(), b.lo.y()}));
+  out.expand(pose.to_earth({b.lo.x(), b.hi.y()}));
+  out.expand(pose.to_earth({b.hi.x(), b.lo.y()}));
+  out.expand(pose.to_earth({b.hi.x(), b.hi.y()}));
+  return out;
+}
+
+// -- contact detection ------------------------------------------------------
+
+namespace {
+
+// Where the edge segment p_out -> p_in (B) crosses the waterline: the crossing
+// nearest to p_in.  Falls back to p_out when it lies on the waterline.
+Vec2 waterline_crossing(const Hull& hull, const Vec2& p_out, const Vec2& p_in) {
+  const Vec2 d = p_in - p_out;
+  double best_t = -1;
+  for (const HullSegment& s : hull.segments()) {
+    const Vec2 e = s.b - s.a;
+    const double den = cross(d, e);
+    if (std::abs(den) < 1e-300) continue;
+    const Vec2 w = s.a - p_out;
+    const double t = cross(w, e) / den;   // along p_out -> p_in
+    const double u = cross(w, d) / den;   // along the hull segment
+    if (t >= 0 && t <= 1 && u >= 0 && u <= 1 && t > best_t) best_t = t;
+  }
+  if (best_t < 0) return hull.closest_boundary_point(p_out);
+  return p_out + best_t * d;
+}
+
+}  // namespace
+
+ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose,
+                         ContactScratch* scratch) {
+  ContactScratch local;
+  ContactScratch& sc = scratch ? *scratch : local;
+  ContactSet out;
+  Box2 box = hull_box_earth(hull, pose);
+  box.inflate(1e-3);
+  edge.query_segments(box, sc.segments);
+  out.candidates = sc.segments.size();
+
+  // nodes strictly inside the hull (segment starts and ends are candidates)
+  sc.inside.clear();
+  auto test = [&](IceEdge::NodeId id) {
+    if (id != IceEdge::kNone && hull.contains(pose.to_body(edge.position(id))))
+      sc.inside.push_back(id);
+  };
+  for (IceEdge::NodeId id : sc.segments) {
+    test(id);
+    test(edge.next(id));
+  }
+  std::sort(sc.inside.begin(), sc.inside.end());
+  sc.inside.erase(std::unique(sc.inside.begin(), sc.inside.end()), sc.inside.end());
+  auto is_inside = [&](IceEdge::NodeId id) {
+    return id != IceEdge::kNone && std::binary_search(sc.inside.begin(), sc.inside.end(), id);
+  };
+
+  // runs of consecutive inside nodes; each starts where prev is outside
+  for (IceEdge::NodeId id : sc.inside) {
+    if (is_inside(edge.prev(id))) continue;
+    ContactZone z;
+    const IceEdge::NodeId before = edge.prev(id);
+    IceEdge::NodeId last = id;
+    for (IceEdge::NodeId k = id; is_inside(k); k = edge.next(k)) {
+      z.nodes.push_back(k);
+      last = k;
+    }
+    const IceEdge::NodeId after = edge.next(last);
+    if (before != IceEdge::kNone)
+      z.path_B.push_back(waterline_crossing(hull, pose.to_body(edge.position(before)),
+                                            pose.to_body(edge.position(id))));
+    for (IceEdge::NodeId k : z.nodes) z.path_B.push_back(pose.to_body(edge.position(k)));
+    if (after != IceEdge::kNone)
+      z.path_B.push_back(waterline_crossing(hull, pose.to_body(edge.position(after)),
+                                            pose.to_body(edge.position(last))));
+    out.zones.push_back(std::move(z));
+  }
+  return out;
+}
+
+// -- contact area -------------------------------------------------------------
+
+double contact_area_triangle(double lc, double lh, double phi, double h) {
+  if (lc <= 0 || lh <= 0) return 0;
+  if (lc * std::tan(phi) <= h) return 0.5 * lc * lh / std::cos(phi);          // Eq. 3
+  return 0.5 * (lh + lh * (lc - h / std::tan(phi)) / lc) * h / std::sin(phi);  // Eq. 4
+}
+
+double contact_area_linear(double d0, double d1, double len, double phi, double h) {
+  if (len <= 0) return 0;
+  d0 = std::max(d0, 0.0);
+  d1 = std::max(d1, 0.0);
+  const double s = std::sin(phi), c = std::cos(phi);
+  const double cap = h / s;                 // slope length of the full thickness
+  const double dstar = h * c / s;           // depth where the contact reaches it
+  const double lo = std::min(d0, d1), hi = std::max(d0, d1);
+  if (lo >= dstar) return len * cap;
+  if (hi <= dstar) return len * 0.5 * (d0 + d1) / c;
+  const double below = (dstar - lo) / (hi - lo);   // fraction of the piece with d < d*
+  return len * (below * 0.5 * (lo + dstar) / c + (1 - below) * cap);
+}
+
+// -- evaluation -----------------------------------------------------------------
+
+namespace {
+
+struct SegmentAccumulator {
+  std::size_t segment;
+  double area = 0, area_s = 0, depth = 0, s_lo = 1e300, s_hi = -1e300;
+};
+
+struct ZoneAccumulator {
+  std::vector<SegmentAccumulator> acc;
+  SegmentAccumulator& at(std::size_t j) {
+    for (auto& a : acc)
+      if (a.segment == j) return a;
+    acc.push_back({j});
+    return acc.back();
+  }
+};
+
+// Adds the piece q0 -> q1 of the region's boundary to segment j's integral.
+// The contact region lies to the left of the ice edge (intact ice on its
+// left) and inside the hull, so along a well-ordered path s decreases: the
+// signed contribution -(s1 - s0) * mean(min(d/cos phi, h/sin phi)) is
+// positive, and a path folding back in s subtracts what it added.
+void integrate_piece(const Hull& hull, double h, const Vec2& q0, const Vec2& q1, std::size_t j,
+                     ZoneAccumulator& za) {
+  const HullSegment& sg = hull.segment(j);
+  const double s0 = (q0 - sg.a).dot(sg.t), s1 = (q1 - sg.a).dot(sg.t);
+  const double d0 = std::max(0.0, -(q0 - sg.a).dot(sg.n));
+  const double d1 = std::max(0.0, -(q1 - sg.a).dot(sg.n));
+  const double area = (s0 - s1) * contact_area_linear(d0, d1, 1.0, sg.slope, h);
+  SegmentAccumulator& a = za.at(j);
+  a.area += area;
+  a.area_s += area * 0.5 * (s0 + s1);
+  a.depth = std::max({a.depth, d0, d1});
+  a.s_lo = std::min({a.s_lo, s0, s1});
+  a.s_hi = std::max({a.s_hi, s0, s1});
+}
+
+// Splits the piece q0 -> q1 between the nearest-segment regions of the hull
+// at the node bisectors.  Where the path crosses the bisector of hull node P
+// at m, each side's region is closed along the bisector: m -> P for the
+// segment the path leaves, P -> m for the one it enters.  A symmetric
+// penetration of a sharp stem therefore splits exactly in two halves
+// (MODEL.md §10.5).
+void integrate_split(const Hull& hull, double h, const Vec2& q0, const Vec2& q1, int depth,
+                     ZoneAccumulator& za) {
+  const std::size_t n = hull.size();
+  const std::size_t j0 = hull.nearest_segment(q0), j1 = hull.nearest_segment(q1);
+  if (j0 == j1) { integrate_piece(hull, h, q0, q1, j0, za); return; }
+  std::size_t shared = n;  // node between adjacent segments
+  if (j1 == (j0 + 1) % n) shared = j1;
+  else if (j0 == (j1 + 1) % n) shared = j0;
+  if (shared != n) {
+    const Vec2& p = hull.node(shared);
+    const Vec2& bis = hull.bisector(shared);
+    const Vec2 dq = q1 - q0;
+    const double den = cross(bis, dq);
+    if (std::abs(den) > 1e-300) {
+      const double t = cross(bis, p - q0) / den;
+      if (t >= 0 && t <= 1) {
+        const Vec2 m = q0 + t * dq;
+        integrate_piece(hull, h, q0, m, j0, za);
+        integrate_piece(hull, h, m, p, j0, za);
+        integrate_piece(hull, h, p, m, j1, za);
+        integrate_piece(hull, h, m, q1, j1, za);
+        return;
+      }
+    }
+  }
+  if (depth < 6) {
+    const Vec2 m = 0.5 * (q0 + q1);
+    integrate_split(hull, h, q0, m, depth + 1, za);
+    integrate_split(hull, h, m, q1, depth + 1, za);
+    return;
+  }
+  integrate_piece(hull, h, q0, q1, hull.nearest_segment(0.5 * (q0 + q1)), za);
+}
+
+double normal_velocity_at(const Hull& hull, const Vec2& p_B, const Twist2& nu,
+                          const Vec2& v_ice_B) {
+  const HullSegment& s = hull.segment(hull.nearest_segment(p_B));
+  return (nu.point_velocity(p_B) - v_ice_B).dot(s.n);
+}
+
+}  // namespace
+
+double opening_angle(const IceEdge& edge, IceEdge::NodeId centre, double radius,
+                     std::size_t max_nodes) {
+  const Vec2 c = edge.position(centre);
+  auto walk = [&](bool forward) {
+    IceEdge::NodeId k = centre;
+    for (std::size_t i = 0; i < max_nodes; ++i) {
+      const IceEdge::NodeId nx = forward ? edge.next(k) : edge.prev(k);
+      if (nx == IceEdge::kNone) break;
+      k = nx;
+      if ((edge.position(k) - c).squaredNorm() >= radius * radius) break;
+    }
+    return edge.position(k);
+  };
+  const Vec2 u = walk(false) - c, w = walk(true) - c;
+  double theta = std::atan2(cross(w, u), w.dot(u));
+  if (theta < 0) theta += 2 * std::numbers::pi;
+  return theta;
+}
+
+IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge& edge,
+                              const ContactSet& contacts, const Pose2& pose, const Twist2& nu,
+                              const Vec2& ice_velocity_E) {
+  const IceProperties& ice = model.ice;
+  const double h = ice.thickness;
+  const Vec2 v_ice_B = pose.rotate_to_body(ice_velocity_E);
+  IceLoads out;
+  out.zones.reserve(contacts.zones.size());
+  ZoneAccumulator za;
+  for (const ContactZone& zone : contacts.zones) {
+    ZoneLoad zl;
+    za.acc.clear();
+    for (std::size_t k = 0; k + 1 < zone.path_B.size(); ++k)
+      integrate_split(hull, h, zone.path_B[k], zone.path_B[k + 1], 0, za);
+
+    for (const SegmentAccumulator& a : za.acc) {
+      if (a.area <= 0) continue;
+      const HullSegment& sg = hull.segment(a.segment);
+      SegmentLoad sl;
+      sl.segment = a.segment;
+      sl.area = a.area;
+      sl.depth = a.depth;
+      sl.length = a.s_hi - a.s_lo;
+      sl.point_B = sg.a + (a.area_s / a.area) * sg.t;
+      const Vec2 v_rel = nu.point_velocity(sl.point_B) - v_ice_B;
+      sl.vn = v_rel.dot(sg.n);
+      sl.vt = v_rel.dot(sg.t);
+      const double vn1 = sl.vn * sg.cos_phi;                  // sliding speed along the slope
+      sl.crushing = ice.crushing_strength * sl.area;          // Eq. 5
+      const double speed = std::hypot(sl.vt, vn1);
+      if (speed > 1e-9) {
+        sl.friction_h = ice.friction * sl.crushing * sl.vt / speed;   // Eq. 6
+        sl.friction_v = ice.friction * sl.crushing * vn1 / speed;     // Eq. 7
+      }
+      sl.horizontal = sl.crushing * sg.sin_phi + sl.friction_v * sg.cos_phi;  // Eq. 8
+      sl.vertical = sl.crushing * sg.cos_phi - sl.friction_v * sg.sin_phi;    // Eq. 9
+      sl.force_B = -sl.horizontal * sg.n - sl.friction_h * sg.t;
+      zl.area += sl.area;
+      zl.crushing += sl.crushing;
+      zl.vertical += sl.vertical;
+      zl.force_B += sl.force_B;
+      zl.moment += cross(sl.point_B, sl.force_B);
+      zl.segments.push_back(sl);
+    }
+
+    // wedge: icebreaking radius at the first and last contact nodes (Eq. 1)
+    const Vec2 first_B = pose.to_body(edge.position(zone.nodes.front()));
+    const Vec2 last_B = pose.to_body(edge.position(zone.nodes.back()));
+    zl.first_E = edge.position(zone.nodes.front());
+    zl.last_E = edge.position(zone.nodes.back());
+    zl.radius_first = icebreaking_radius(ice, model.char_length,
+                                         normal_velocity_at(hull, first_B, nu, v_ice_B));
+    zl.radius_last = icebreaking_radius(ice, model.char_length,
+                                        normal_velocity_at(hull, last_B, nu, v_ice_B));
+    zl.opening_angle = opening_angle(edge, zone.nodes[zone.nodes.size() / 2],
+                                     0.5 * (zl.radius_first + zl.radius_last));
+    zl.failure_load = bending_failure_load(ice, zl.opening_angle);   // Eq. 10
+
+    out.tau(0) += zl.force_B.x();
+    out.tau(1) += zl.force_B.y();
+    out.tau(2) += zl.moment;
+    out.area += zl.area;
+    out.zones.push_back(std::move(zl));
+  }
+  return out;
+}
+
+}  // namespace levelice

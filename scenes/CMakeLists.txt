@@ -1,0 +1,9 @@
+# Ship, ice and scene files (TOML) and their loaders/validation: the only
+# layer that knows file formats.
+file(GLOB LEVELICE_SCENES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(levelice_scenes STATIC ${LEVELICE_SCENES_SOURCES})
+add_library(levelice::scenes ALIAS levelice_scenes)
+target_include_directories(levelice_scenes PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_compile_definitions(levelice_scenes PUBLIC LEVELICE_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(levelice_scenes PUBLIC levelice_engine PRIVATE tomlplusplus::tomlplusplus levelice_warnings)

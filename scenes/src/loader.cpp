@@ -1,0 +1,580 @@
+// The TOML loader of ship and scene files (format: loader.hpp).
+//
+// Design: each file kind has a schema, a list of Fields in file order.  A
+// Field knows its dotted key and how to read a TOML node into the target
+// struct, converting units (suffixes _deg, _degps, _kn, _t, _kW) to SI.
+// Loading walks the parsed document: every leaf key must be in the schema
+// (else: refused, with the nearest valid key by edit distance); every value
+// must have the Field's type (else: refused, naming the expected type).
+// After loading, the definitions validate themselves (ranges), so a file and
+// a `--set` go through the same conversions and the same checks.
+#include "levelice/scenes/loader.hpp"
+
+#include "levelice/error.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+namespace levelice {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---- units: file unit -> SI ----------------------------------------------
+
+constexpr double kPi = 3.14159265358979323846;
+double si(double v) { return v; }
+/// deg -> rad as v / 180 * pi, so that 90 and 45 deg give pi/2 and pi/4 exactly.
+double from_deg(double v) { return v / 180.0 * kPi; }
+double from_knots(double v) { return v * 1852.0 / 3600.0; }
+/// tonnes-force -> N with g = 9.81 m/s^2 (MODEL.md section 2: 202 t = 1 981 620 N)
+double from_tonnes_force(double v) { return v * 1000.0 * 9.81; }
+double from_kW(double v) { return v * 1000.0; }
+using Convert = double (*)(double);
+
+// ---- reading typed values ------------------------------------------------
+
+/// What a reader gets to report an error: the file (or "--set"), the
+/// dotted key as the user wrote it, and the folder that relative paths in
+/// the file are relative to.
+struct Context {
+  std::string where;
+  std::string key;
+  fs::path base_dir;
+};
+
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a floating-point number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    default: return "nothing";
+  }
+}
+
+/// " (line N)" when the node came from a file, else "".
+std::string at_line(const toml::node& n) {
+  const auto line = n.source().begin.line;
+  return line > 0 ? " (line " + std::to_string(line) + ")" : std::string();
+}
+
+std::string show(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+[[noreturn]] void wrong_type(const toml::node& n, const Context& c, const std::string& expected) {
+  throw InputError(c.where, c.key, "expected " + expected + ", got " + type_name(n) + at_line(n));
+}
+
+double read_number(const toml::node& n, const Context& c) {
+  double v = 0;
+  if (const auto* f = n.as_floating_point()) {
+    v = f->get();
+  } else if (const auto* i = n.as_integer()) {
+    v = static_cast<double>(i->get());
+  } else {
+    wrong_type(n, c, "a number");
+  }
+  if (!std::isfinite(v))
+    throw InputError(c.where, c.key, "must be a finite number (got " + show(v) + ")" + at_line(n));
+  return v;
+}
+
+int read_int(const toml::node& n, const Context& c) {
+  const auto* i = n.as_integer();
+  if (!i) wrong_type(n, c, "an integer");
+  const std::int64_t v = i->get();
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    throw InputError(c.where, c.key, "integer out of range (got " + std::to_string(v) + ")" + at_line(n));
+  return static_cast<int>(v);
+}
+
+bool read_bool(const toml::node& n, const Context& c) {
+  const auto* b = n.as_boolean();
+  if (!b) wrong_type(n, c, "a boolean (true or false)");
+  return b->get();
+}
+
+std::string read_string(const toml::node& n, const Context& c) {
+  const auto* s = n.as_string();
+  if (!s) wrong_type(n, c, "a string");
+  return s->get();
+}
+
+// ---- schemas -------------------------------------------------------------
+
+template <class T>
+struct Field {
+  std::string key;  ///< dotted, as in the file
+  std::function<void(T&, const toml::node&, const Context&)> read;
+};
+
+template <class T, class P>
+Field<T> number(std::string key, P T::*part, double P::*member, Convert convert = si) {
+  return {std::move(key), [part, member, convert](T& t, const toml::node& n, const Context& c) {
+            (t.*part).*member = convert(read_number(n, c));
+          }};
+}
+
+template <class T, class P>
+Field<T> integer(std::string key, P T::*part, int P::*member) {
+  return {std::move(key), [part, member](T& t, const toml::node& n, const Context& c) {
+            (t.*part).*member = read_int(n, c);
+          }};
+}
+
+template <class T, class P>
+Field<T> boolean(std::string key, P T::*part, bool P::*member) {
+  return {std::move(key), [part, member](T& t, const toml::node& n, const Context& c) {
+            (t.*part).*member = read_bool(n, c);
+          }};
+}
+
+/// [hull] waterline = [[x, y, slope_deg], ...] -> Hull::make (which checks
+/// closure, node count, orientation and self-intersection).
+void read_waterline(ShipModel& ship, const toml::node& n, const Context& c) {
+  const auto* rows = n.as_array();
+  if (!rows) wrong_type(n, c, "an array of [x, y, slope_deg] nodes");
+  std::vector<Vec2> points;
+  std::vector<double> slopes;
+  points.reserve(rows->size());
+  slopes.reserve(rows->size());
+  for (std::size_t i = 0; i < rows->size(); ++i) {
+    const toml::node& row = *rows->get(i);
+    // 0-based, as Hull::make counts nodes and segments
+    const std::string node = "node " + std::to_string(i) + at_line(row) + ": ";
+    const auto* xyz = row.as_array();
+    if (!xyz || xyz->size() != 3 ||
+        !std::all_of(xyz->begin(), xyz->end(), [](const toml::node& e) { return e.is_number(); }))
+      throw InputError(c.where, c.key,
+                       node + "expected [x, y, slope_deg] (3 numbers: m, m, deg), got " +
+                           (xyz ? "an array of " + std::to_string(xyz->size()) + " elements"
+                                : type_name(row)));
+    double v[3];
+    for (std::size_t k = 0; k < 3; ++k) {
+      v[k] = *xyz->get(k)->value<double>();
+      if (!std::isfinite(v[k]))
+        throw InputError(c.where, c.key, node + "must be finite numbers (got " + show(v[k]) + ")");
+    }
+    if (!(v[2] > 0.0 && v[2] <= 90.0))
+      throw InputError(c.where, c.key,
+                       node + "slope must be in (0, 90] deg (got " + show(v[2]) + " deg)");
+    points.emplace_back(v[0], v[1]);
+    slopes.push_back(from_deg(v[2]));
+  }
+  ship.hull = Hull::make(points, slopes, c.where, c.key);
+}
+
+const std::vector<Field<ShipModel>>& ship_schema() {
+  using S = ShipModel;
+  static const std::vector<Field<S>> fields = [] {
+    std::vector<Field<S>> f;
+    f.push_back({"name", [](S& s, const toml::node& n, const Context& c) { s.name = read_string(n, c); }});
+    f.push_back(number("dims.lpp", &S::dims, &MainDimensions::lpp));
+    f.push_back(number("dims.lwl", &S::dims, &MainDimensions::lwl));
+    f.push_back(number("dims.beam", &S::dims, &MainDimensions::beam));
+    f.push_back(number("dims.draught", &S::dims, &MainDimensions::draught));
+    f.push_back(number("dims.stem_angle_deg", &S::dims, &MainDimensions::stem_angle, from_deg));
+    f.push_back(number("dims.entrance_angle_deg", &S::dims, &MainDimensions::entrance_angle, from_deg));
+    f.push_back(number("mass.mass", &S::mass, &MassProperties::mass));
+    f.push_back(number("mass.inertia_zz", &S::mass, &MassProperties::inertia_zz));
+    f.push_back(number("mass.a11", &S::mass, &MassProperties::a11));
+    f.push_back(number("mass.a22", &S::mass, &MassProperties::a22));
+    f.push_back(number("mass.a66", &S::mass, &MassProperties::a66));
+    f.push_back(number("mass.a26", &S::mass, &MassProperties::a26));
+    f.push_back(number("propulsion.bollard_pull_t", &S::propulsion, &PropulsionParams::bollard_pull,
+                       from_tonnes_force));
+    f.push_back(number("propulsion.open_water_speed_kn", &S::propulsion,
+                       &PropulsionParams::open_water_speed, from_knots));
+    f.push_back(number("propulsion.diameter", &S::propulsion, &PropulsionParams::diameter));
+    f.push_back(integer("propulsion.count", &S::propulsion, &PropulsionParams::count));
+    f.push_back(number("propulsion.power_kW", &S::propulsion, &PropulsionParams::power, from_kW));
+    f.push_back(number("propulsion.wake_fraction", &S::propulsion, &PropulsionParams::wake_fraction));
+    f.push_back(integer("rudder.count", &S::rudder, &RudderParams::count));
+    f.push_back(number("rudder.area", &S::rudder, &RudderParams::area));
+    f.push_back(number("rudder.aspect_ratio", &S::rudder, &RudderParams::aspect_ratio));
+    f.push_back(number("rudder.x", &S::rudder, &RudderParams::x));
+    f.push_back(number("rudder.max_angle_deg", &S::rudder, &RudderParams::max_angle, from_deg));
+    f.push_back(number("rudder.drag_cd0", &S::rudder, &RudderParams::drag_cd0));
+    f.push_back(number("rudder.slipstream_factor", &S::rudder, &RudderParams::slipstream_factor));
+    f.push_back(number("rudder.flow_straightening", &S::rudder, &RudderParams::flow_straightening));
+    f.push_back(number("water_forces.crossflow_cd", &S::water, &WaterForceParams::crossflow_cd));
+    f.push_back(number("water_forces.draught", &S::water, &WaterForceParams::draught));
+    f.push_back(number("water_forces.x_aft", &S::water, &WaterForceParams::x_aft));
+    f.push_back(number("water_forces.x_fwd", &S::water, &WaterForceParams::x_fwd));
+    f.push_back(number("water_forces.wetted_surface", &S::water, &WaterForceParams::wetted_surface));
+    f.push_back(number("water_forces.waterline_length", &S::water, &WaterForceParams::waterline_length));
+    f.push_back({"hull.waterline", read_waterline});
+    return f;
+  }();
+  return fields;
+}
+
+fs::path resolve(const fs::path& base_dir, const std::string& file) {
+  const fs::path p(file);
+  return (p.is_absolute() || base_dir.empty() ? p : base_dir / p).lexically_normal();
+}
+
+/// Reads a whole file; refuses a missing, unreadable or non-regular file.
+std::string read_file(const std::string& path, const std::string& where, const std::string& key) {
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (ec || !fs::exists(status))
+    throw InputError(where, key, "cannot open '" + path + "': no such file");
+  if (!fs::is_regular_file(status))
+    throw InputError(where, key, "cannot open '" + path + "': not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(where, key, "cannot read '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+ShipModel load_ship_file(const fs::path& path);
+
+/// ship = "ships/x.toml": the ship file, relative to the scene's folder.
+void read_ship_reference(Scenario& s, const toml::node& n, const Context& c) {
+  const fs::path ship_path = resolve(c.base_dir, read_string(n, c));
+  std::error_code ec;
+  if (!fs::is_regular_file(ship_path, ec))
+    throw InputError(c.where, c.key, "cannot open ship file '" + ship_path.string() + "'" +
+                                         (fs::exists(ship_path, ec) ? ": not a regular file"
+                                                                    : ": no such file") + at_line(n));
+  s.ship = load_ship_file(ship_path);
+}
+
+void read_motion_mode(Scenario& s, const toml::node& n, const Context& c) {
+  const std::string mode = read_string(n, c);
+  if (mode == "free") {
+    s.motion.mode = MotionSpec::Mode::free;
+  } else if (mode == "towed") {
+    s.motion.mode = MotionSpec::Mode::towed;
+  } else {
+    throw InputError(c.where, c.key, "expected \"free\" or \"towed\" (got \"" + mode + "\")" + at_line(n));
+  }
+}
+
+const std::vector<Field<Scenario>>& scene_schema() {
+  using S = Scenario;
+  using I = IceProperties;
+  using C = ControlSpec;
+  static const std::vector<Field<S>> fields = [] {
+    std::vector<Field<S>> f;
+    f.push_back({"name", [](S& s, const toml::node& n, const Context& c) { s.name = read_string(n, c); }});
+    f.push_back({"ship", read_ship_reference});
+    f.push_back(number("ice.density", &S::ice, &I::density));
+    f.push_back(number("ice.youngs_modulus", &S::ice, &I::youngs_modulus));
+    f.push_back(number("ice.poisson_ratio", &S::ice, &I::poisson_ratio));
+    f.push_back(number("ice.crushing_strength", &S::ice, &I::crushing_strength));
+    f.push_back(number("ice.flexural_strength", &S::ice, &I::flexural_strength));
+    f.push_back(number("ice.friction", &S::ice, &I::friction));
+    f.push_back(number("ice.thickness", &S::ice, &I::thickness));
+    f.push_back(number("ice.bending_cf", &S::ice, &I::bending_cf));
+    f.push_back(number("ice.radius_cl", &S::ice, &I::radius_cl));
+    f.push_back(number("ice.radius_cv", &S::ice, &I::radius_cv));
+    f.push_back(number("ice.min_opening_angle_deg", &S::ice, &I::min_opening_angle, from_deg));
+    f.push_back(number("ice.min_radius_fraction", &S::ice, &I::min_radius_fraction));
+    f.push_back(number("water.density", &S::water, &WaterProperties::density));
+    f.push_back(number("water.kinematic_viscosity", &S::water, &WaterProperties::kinematic_viscosity));
+    f.push_back(number("water.gravity", &S::water, &WaterProperties::gravity));
+    f.push_back(number("ice_sheet.node_spacing", &S::sheet, &IceSheetSpec::node_spacing));
+    f.push_back(number("ice_sheet.edge_distance", &S::sheet, &IceSheetSpec::edge_distance));
+    f.push_back(number("ice_sheet.edge_angle_deg", &S::sheet, &IceSheetSpec::edge_angle, from_deg));
+    f.push_back(number("ice_sheet.half_width", &S::sheet, &IceSheetSpec::half_width));
+    f.push_back(number("initial.x", &S::initial, &InitialState::x));
+    f.push_back(number("initial.y", &S::initial, &InitialState::y));
+    f.push_back(number("initial.heading_deg", &S::initial, &InitialState::heading, from_deg));
+    f.push_back(number("initial.u", &S::initial, &InitialState::u));
+    f.push_back(number("initial.v", &S::initial, &InitialState::v));
+    f.push_back(number("initial.yaw_rate_degps", &S::initial, &InitialState::r, from_deg));
+    f.push_back(number("controls.propulsion", &S::controls, &C::propulsion));
+    f.push_back(number("controls.rudder_deg", &S::controls, &C::rudder, from_deg));
+    f.push_back(number("controls.rudder_step_time", &S::controls, &C::rudder_step_time));
+    f.push_back(number("controls.rudder_step_deg", &S::controls, &C::rudder_step_angle, from_deg));
+    f.push_back(boolean("controls.autopilot", &S::controls, &C::autopilot));
+    f.push_back(number("controls.autopilot_heading_deg", &S::controls, &C::autopilot_heading, from_deg));
+    f.push_back(number("controls.autopilot_kp", &S::controls, &C::autopilot_kp));
+    f.push_back(number("controls.autopilot_kd", &S::controls, &C::autopilot_kd));
+    f.push_back({"motion.mode", read_motion_mode});
+    f.push_back(number("motion.towed_speed", &S::motion, &MotionSpec::towed_speed));
+    f.push_back(number("stepper.dt", &S::stepper, &StepperOptions::dt));
+    f.push_back(number("stepper.tolerance", &S::stepper, &StepperOptions::tolerance));
+    f.push_back(integer("stepper.max_iterations", &S::stepper, &StepperOptions::max_iterations));
+    f.push_back(boolean("stepper.coriolis", &S::stepper, &StepperOptions::coriolis));
+    f.push_back(boolean("stepper.locate_breaks", &S::stepper, &StepperOptions::locate_breaks));
+    f.push_back(number("run.duration", &S::run, &RunOptions::duration));
+    f.push_back(number("run.steady_from", &S::run, &RunOptions::steady_from));
+    f.push_back(integer("run.record_every", &S::run, &RunOptions::record_every));
+    return f;
+  }();
+  return fields;
+}
+
+// ---- keys ----------------------------------------------------------------
+
+bool contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+/// Levenshtein distance (insertions, deletions, substitutions).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0u : 1u)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string nearest(const std::string& key, const std::vector<std::string>& valid) {
+  std::string best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const auto& v : valid) {
+    const std::size_t d = edit_distance(key, v);
+    if (d < best_d) {
+      best_d = d;
+      best = v;
+    }
+  }
+  return best;
+}
+
+[[noreturn]] void unknown_key(const std::string& where, const std::string& key,
+                              const std::vector<std::string>& valid, const std::string& line) {
+  throw InputError(where, key, "unknown key" + line + "; did you mean '" + nearest(key, valid) + "'?");
+}
+
+template <class T>
+std::vector<std::string> keys_of(const std::vector<Field<T>>& fields) {
+  std::vector<std::string> k;
+  k.reserve(fields.size());
+  for (const auto& f : fields) k.push_back(f.key);
+  return k;
+}
+
+template <class T>
+const Field<T>* find_field(const std::vector<Field<T>>& fields, const std::string& key) {
+  for (const auto& f : fields)
+    if (f.key == key) return &f;
+  return nullptr;
+}
+
+/// true if some field lives under `prefix.`
+template <class T>
+bool is_section(const std::vector<Field<T>>& fields, const std::string& prefix) {
+  const std::string p = prefix + ".";
+  return std::any_of(fields.begin(), fields.end(),
+                     [&](const Field<T>& f) { return f.key.compare(0, p.size(), p) == 0; });
+}
+
+/// Reads every key of `table` (under `prefix`) into `target`; refuses keys
+/// that are not in the schema.  Records the keys seen.
+template <class T>
+void read_table(T& target, const toml::table& table, const std::vector<Field<T>>& fields,
+                const std::string& prefix, const Context& file, std::vector<std::string>& seen) {
+  for (auto&& [k, node] : table) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const Field<T>* f = find_field(fields, key)) {
+      f->read(target, node, Context{file.where, key, file.base_dir});
+      seen.push_back(key);
+    } else if (is_section(fields, key)) {
+      const auto* sub = node.as_table();
+      if (!sub) wrong_type(node, Context{file.where, key, file.base_dir}, "a table [" + key + "]");
+      read_table(target, *sub, fields, key, file, seen);
+    } else if (const auto* unknown = node.as_table(); unknown && !unknown->empty()) {
+      // an unknown section: report its first key in full ("icee.thickness"),
+      // so that the suggestion can be the key meant ("ice.thickness")
+      read_table(target, *unknown, fields, key, file, seen);
+    } else {
+      unknown_key(file.where, key, keys_of(fields), at_line(node));
+    }
+  }
+}
+
+/// The validate() functions name some keys by the struct member
+/// ("propulsion.bollard_pull", in SI) where the file has a unit suffix
+/// ("propulsion.bollard_pull_t"): report the key as the user writes it (the
+/// message keeps its unit, e.g. "must be > 0 N").
+std::string file_key(const std::string& key, const std::vector<std::string>& valid) {
+  if (key.empty()) return key;
+  // ship keys appear as "ship.<key>" among the scenario's keys
+  for (const char* prefix : {"", "ship."}) {
+    if (contains(valid, prefix + key)) return prefix + key;
+    for (const char* tail : {"_", "."}) {  // a unit suffix, or a whole section
+      const std::string stem = prefix + key + tail;
+      for (const auto& v : valid)
+        if (v.compare(0, stem.size(), stem) == 0) return tail[0] == '_' ? v : prefix + key;
+    }
+  }
+  return key;
+}
+
+template <class Validate>
+void validate_naming_file_keys(Validate&& validate, const std::vector<std::string>& valid) {
+  try {
+    validate();
+  } catch (const InputError& e) {
+    const std::string k = file_key(e.key(), valid);
+    if (k == e.key()) throw;
+    throw InputError(e.where(), k, e.message());
+  }
+}
+
+/// Parses a file; a syntax error names the file, line and column.
+toml::table parse_document(const std::string& path) {
+  const std::string text = read_file(path, path, "");
+  try {
+    return toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    const auto& at = e.source().begin;
+    throw InputError(path, "", "TOML syntax error at line " + std::to_string(at.line) + ", column " +
+                                   std::to_string(at.column) + ": " + std::string(e.description()));
+  }
+}
+
+ShipModel load_ship_file(const fs::path& path) {
+  const std::string where = path.string();
+  const toml::table doc = parse_document(where);
+  ShipModel ship;
+  ship.name = path.stem().string();
+  std::vector<std::string> seen;
+  read_table(ship, doc, ship_schema(), "", Context{where, "", path.parent_path()}, seen);
+  require(contains(seen, "hull.waterline"), where, "hull.waterline",
+          "missing: a ship file needs [hull] waterline = [[x, y, slope_deg], ...]");
+  validate_naming_file_keys([&] { ship.validate(where); }, ship_keys());
+  return ship;
+}
+
+/// A `--set` value: TOML value syntax, or else the text as a string
+/// (`as_string` tells which).
+toml::table parse_value(const std::string& text, bool& as_string) {
+  as_string = false;
+  try {
+    toml::table t = toml::parse("value = " + text, std::string_view("--set"));
+    if (t.size() == 1 && t.contains("value")) return t;
+  } catch (const toml::parse_error&) {
+    // not a TOML value: fall through and take it as a string
+  }
+  as_string = true;
+  toml::table t;
+  t.insert("value", text);
+  return t;
+}
+
+/// Applies one key = value to `s` without validating.
+void set_value(Scenario& s, const std::string& key, const std::string& text) {
+  bool as_string = false;
+  const toml::table holder = parse_value(text, as_string);
+  const toml::node& node = *holder.get("value");
+  const Context c{"--set", key, fs::path()};
+  const std::string ship_prefix = "ship.";
+  const Field<ShipModel>* ship_field = nullptr;
+  const Field<Scenario>* scene_field = nullptr;
+  if (key.compare(0, ship_prefix.size(), ship_prefix) == 0)
+    ship_field = find_field(ship_schema(), key.substr(ship_prefix.size()));
+  else
+    scene_field = find_field(scene_schema(), key);
+  if (!ship_field && !scene_field) unknown_key("--set", key, scenario_keys(), "");
+  try {
+    if (ship_field)
+      ship_field->read(s.ship, node, c);
+    else
+      scene_field->read(s, node, c);
+  } catch (const InputError& e) {
+    const bool type_error = e.message().find("got a string") != std::string::npos;
+    if (!as_string || !type_error || e.where() != "--set") throw;
+    throw InputError(e.where(), e.key(),
+                     e.message() + " ('" + text + "' is not a TOML value, so it was read as a string)");
+  }
+}
+
+/// Validates as coming from "--set", keeping the scenario's source.
+void validate_override(Scenario& s) {
+  const std::string source = std::move(s.source);
+  s.source = "--set";
+  try {
+    validate_naming_file_keys([&] { s.validate(); }, scenario_keys());
+  } catch (...) {
+    s.source = source;
+    throw;
+  }
+  s.source = source;
+}
+
+}  // namespace
+
+ShipModel load_ship(const std::string& path) { return load_ship_file(fs::path(path)); }
+
+Scenario load_scenario(const std::string& path) {
+  const toml::table doc = parse_document(path);
+  Scenario s;
+  s.source = path;
+  s.name = fs::path(path).stem().string();
+  std::vector<std::string> seen;
+  read_table(s, doc, scene_schema(), "", Context{path, "", fs::path(path).parent_path()}, seen);
+  require(contains(seen, "ship"), path, "ship",
+          "missing: a scene names its ship file, e.g. ship = \"ships/tor_viking_ii.toml\" "
+          "(relative to the scene file)");
+  validate_naming_file_keys([&] { s.validate(); }, scenario_keys());
+  return s;
+}
+
+void apply_override(Scenario& scenario, const std::string& dotted_key, const std::string& value) {
+  Scenario trial = scenario;
+  set_value(trial, dotted_key, value);
+  validate_override(trial);
+  scenario = std::move(trial);
+}
+
+void apply_overrides(Scenario& scenario, const std::vector<std::string>& assignments) {
+  Scenario trial = scenario;
+  for (const auto& a : assignments) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError("--set", a, "expected key=value, e.g. ice.thickness=0.8");
+    auto trim = [](std::string t) {
+      const auto b = t.find_first_not_of(" \t");
+      const auto e = t.find_last_not_of(" \t");
+      return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
+    };
+    set_value(trial, trim(a.substr(0, eq)), trim(a.substr(eq + 1)));
+  }
+  validate_override(trial);
+  scenario = std::move(trial);
+}
+
+std::vector<std::string> ship_keys() { return keys_of(ship_schema()); }
+
+std::vector<std::string> scenario_keys() {
+  std::vector<std::string> keys = keys_of(scene_schema());
+  for (const auto& k : ship_keys()) keys.push_back("ship." + k);
+  return keys;
+}
+
+std::string default_scene_path() { return std::string(LEVELICE_SCENES_DIR) + "/transit.toml"; }
+
+}  // namespace levelice

@@ -1,0 +1,170 @@
+// Contact detection and icebreaking forces (MODEL.md §4.1-4.10, Eq. 3-9).
+#include "../support/test_hulls.hpp"
+#include "levelice/ice/ice_sheet.hpp"
+#include "levelice/ice/icebreaking.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+
+using namespace levelice;
+using levelice::test::deg;
+
+TEST_CASE("contact area Eq. 3 and Eq. 4 by hand, and their boundary", "[icebreaking][eq3][eq4]") {
+  const double phi = deg(30), h = 0.6;
+  // Eq. 3: Lc = 0.5, Lh = 2: Lc tan(phi) = 0.2887 <= h: A = 0.5*0.5*2/cos 30 = 0.57735
+  CHECK(contact_area_triangle(0.5, 2.0, phi, h) == Approx(0.5773502691896257).epsilon(1e-12));
+  // Eq. 4: Lc = 2: Lc tan(phi) = 1.1547 > h; h/tan(phi) = 1.03923;
+  // A = 0.5 (2 + 2 (2 - 1.03923)/2) 0.6/0.5 = 0.5 * 2.96077 * 1.2 = 1.776462
+  CHECK(contact_area_triangle(2.0, 2.0, phi, h) == Approx(1.7764617092752042).epsilon(1e-12));
+  // continuous at the case boundary Lc = h / tan(phi)
+  const double lc = h / std::tan(phi);
+  CHECK(contact_area_triangle(lc * (1 - 1e-12), 2.0, phi, h) ==
+        Approx(contact_area_triangle(lc * (1 + 1e-12), 2.0, phi, h)).epsilon(1e-9));
+  // vertical side: the whole thickness is in contact as soon as Lc > 0
+  CHECK(contact_area_triangle(0.3, 2.0, deg(90), h) == Approx(2.0 * h).epsilon(1e-9));
+}
+
+TEST_CASE("the area integral reproduces Eq. 3-4 for triangular profiles", "[icebreaking][eq3][eq4]") {
+  const double h = 0.6;
+  for (double phi_deg : {20.0, 43.0, 67.5, 85.0, 90.0}) {
+    const double phi = deg(phi_deg);
+    for (double lc : {0.05, 0.3, 1.0, 2.5}) {
+      // a triangle of base Lh = 3 with its apex (depth Lc) at 1 m from one end:
+      // two linear pieces 0 -> Lc over 1 m and Lc -> 0 over 2 m
+      const double a = contact_area_linear(0, lc, 1.0, phi, h) + contact_area_linear(lc, 0, 2.0, phi, h);
+      CHECK(a == Approx(contact_area_triangle(lc, 3.0, phi, h)).epsilon(1e-12));
+    }
+  }
+}
+
+namespace {
+// ice edge along x = x0 with intact ice at x > x0 (walking -y: ice on the left)
+IceSheet sheet_at_x(double x0, double thickness, const Hull& hull, const Pose2& pose) {
+  IceProperties ice;
+  ice.thickness = thickness;
+  IceSheet s(IceModel::make(ice, WaterProperties{}), IceEdge(Vec2(x0, 50), Vec2(x0, -50), 0.01));
+  s.prepare(hull, pose, 1.0);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("head-on impact at the stem: hand-computed forces and no sway by symmetry",
+          "[icebreaking][stem]") {
+  const Hull hull = test::wedge_hull(deg(45));   // stem segments slope (45+90)/2 = 67.5 deg
+  const Pose2 pose{0, 0, 0};
+  const IceSheet s = sheet_at_x(9.8, 0.5, hull, pose);   // stem at x = 10: 0.2 m into the ice
+  const Twist2 nu{5, 0, 0};
+  const IceEvaluation e = s.evaluate(hull, pose, nu);
+  REQUIRE(e.contacts.zones.size() == 1);
+  const ZoneLoad& z = e.loads.zones[0];
+  REQUIRE(z.segments.size() == 2);
+  // overlap: triangle (10,0) (9.8,0.1) (9.8,-0.1), 0.01 m^2 each side of the stem.
+  // Depth below a stem segment <= 0.0894 m < h/tan(67.5) = 0.207 m: Eq. 3,
+  // A = 2 * 0.01 / cos(67.5 deg) = 0.0522625 m^2, Fcr = 2.3 MPa * A = 120 203.8 N
+  CHECK(z.area == Approx(0.052262518595055055).epsilon(1e-9));
+  CHECK(z.crushing == Approx(120203.79276862662).epsilon(1e-9));
+  // port segment: n = (1,2)/sqrt5, t = (-2,1)/sqrt5; vn = 2.23607, vt = -4.47214,
+  // vn1 = vn cos(phi) = 0.855706; fH = mu Fcr vt / sqrt(vt^2+vn1^2) = -8854.65 N,
+  // fV = 1694.26 N; FH = Fcr sin + fV cos = 56175.28 N; FV = Fcr cos - fV sin = 21434.70 N;
+  // F1 = 2 (-FH n.x - fH t.x) = -66084.38 N
+  CHECK(e.loads.tau(0) == Approx(-66084.37585205582).epsilon(1e-9));
+  CHECK(z.vertical == Approx(2 * 21434.704264123102).epsilon(1e-9));
+  CHECK(std::abs(e.loads.tau(1)) < 1e-9 * std::abs(e.loads.tau(0)));
+  CHECK(std::abs(e.loads.tau(2)) < 1e-9 * std::abs(e.loads.tau(0)) * 10);
+  // straight edge: opening angle pi, Pf = 3.1 * 0.55e6 * 0.25 = 426 250 N
+  CHECK(z.opening_angle == Approx(std::numbers::pi).epsilon(1e-9));
+  CHECK(z.failure_load == Approx(426250.0));
+  CHECK_FALSE(z.breaks());
+}
+
+TEST_CASE("stem symmetry holds whatever the node positions", "[icebreaking][stem]") {
+  const Hull hull = test::tor_viking_like_hull();
+  // shift the edge by fractions of the spacing: nodes are no longer symmetric
+  for (double shift : {0.0, 0.0013, 0.0271, 0.049}) {
+    IceProperties ice;
+    ice.thickness = 0.6;
+    IceSheet s(IceModel::make(ice, WaterProperties{}),
+               IceEdge(Vec2(37.0, 50 + shift), Vec2(37.0, -50 + shift), 0.1));
+    s.prepare(hull, Pose2{}, 1.0);
+    const IceEvaluation e = s.evaluate(hull, Pose2{}, Twist2{5, 0, 0});
+    REQUIRE(e.contacts.zones.size() == 1);
+    CHECK(e.loads.tau(0) < 0);
+    CHECK(std::abs(e.loads.tau(1)) < 1e-9 * std::abs(e.loads.tau(0)));
+  }
+}
+
+TEST_CASE("friction has magnitude mu Fcr and opposes the sliding", "[icebreaking][eq6][eq7]") {
+  const Hull hull = test::tor_viking_like_hull();
+  IceProperties ice;
+  IceSheet s(IceModel::make(ice, WaterProperties{}), IceEdge(Vec2(30.0, 50), Vec2(34.0, -50), 0.1));
+  s.prepare(hull, Pose2{}, 1.0);
+  for (const Twist2 nu : {Twist2{5, 0, 0}, Twist2{3, 0.5, 0.02}, Twist2{2, -0.4, -0.03}}) {
+    const IceEvaluation e = s.evaluate(hull, Pose2{}, nu);
+    REQUIRE(!e.loads.zones.empty());
+    for (const ZoneLoad& z : e.loads.zones)
+      for (const SegmentLoad& sl : z.segments) {
+        CHECK(std::hypot(sl.friction_h, sl.friction_v) == Approx(ice.friction * sl.crushing));
+        // fH has the sign of the tangential sliding; its force on the hull opposes it
+        CHECK(sl.friction_h * sl.vt >= 0);
+        const HullSegment& seg = hull.segment(sl.segment);
+        CHECK(sl.force_B.dot(seg.t) * sl.vt <= 0);
+        // the horizontal force pushes the hull out of the ice
+        CHECK(sl.force_B.dot(seg.n) < 0);
+      }
+  }
+}
+
+TEST_CASE("a hull pushed into ice gets forces pushing it back", "[icebreaking][signs]") {
+  const Hull hull = test::wedge_hull(deg(60));
+  IceProperties ice;
+  ice.thickness = 0.5;
+  SECTION("sway into an ice wall on the port side") {
+    // edge along y = 2.95 walking +x: ice on the left (y > 2.95)
+    IceSheet s(IceModel::make(ice, WaterProperties{}), IceEdge(Vec2(-50, 2.95), Vec2(50, 2.95), 0.05));
+    s.prepare(hull, Pose2{}, 1.0);
+    const IceEvaluation e = s.evaluate(hull, Pose2{}, Twist2{0, 0.5, 0});
+    REQUIRE(!e.contacts.zones.empty());
+    CHECK(e.loads.tau(1) < 0);
+    // vertical side: Fcr sin 90 = Fcr; contact 14 m + the shoulder taper, full thickness
+    CHECK(-e.loads.tau(1) > 2.3e6 * 0.5 * 14.0);
+  }
+  SECTION("bow contact on the port side yaws the bow to starboard") {
+    IceSheet s(IceModel::make(ice, WaterProperties{}), IceEdge(Vec2(0, 60), Vec2(12, -60), 0.05));
+    s.prepare(hull, Pose2{}, 1.0);
+    const IceEvaluation e = s.evaluate(hull, Pose2{}, Twist2{4, 0, 0});
+    REQUIRE(!e.contacts.zones.empty());
+    CHECK(e.loads.tau(0) < 0);
+    CHECK(e.loads.tau(1) < 0);
+    CHECK(e.loads.tau(2) < 0);
+  }
+  SECTION("evaluation is pure: calling it changes nothing") {
+    IceSheet s(IceModel::make(ice, WaterProperties{}), IceEdge(Vec2(9.5, 50), Vec2(9.5, -50), 0.05));
+    s.prepare(hull, Pose2{}, 1.0);
+    const auto before = s.edge().polyline();
+    const IceEvaluation a = s.evaluate(hull, Pose2{}, Twist2{5, 0, 0});
+    const IceEvaluation b = s.evaluate(hull, Pose2{}, Twist2{5, 0, 0});
+    CHECK(a.loads.tau == b.loads.tau);
+    CHECK(s.edge().polyline() == before);
+  }
+}
+
+TEST_CASE("contacts are runs of nodes strictly inside the hull", "[icebreaking][contacts]") {
+  const Hull hull = test::wedge_hull();
+  IceProperties ice;
+  // a zig-zag edge that dips into the hull twice
+  std::vector<Vec2> pts{{-30, 10}, {-5, 10}, {-5, 2}, {-3, 2}, {-3, 10}, {2, 10}, {2, 2.5},
+                        {3, 2.5}, {3, 10}, {30, 10}};
+  IceSheet s(IceModel::make(ice, WaterProperties{}), IceEdge(pts, 0.5));
+  const IceEvaluation e = s.evaluate(hull, Pose2{}, Twist2{1, 0, 0});
+  REQUIRE(e.contacts.zones.size() == 2);
+  for (const ContactZone& z : e.contacts.zones) {
+    CHECK(z.nodes.size() == 2);
+    CHECK(z.path_B.size() == 4);
+    CHECK(z.path_B.front().y() == Approx(3.0));   // enters through the side at y = 3
+    CHECK(z.path_B.back().y() == Approx(3.0));
+  }
+  // the hull moved away: no contact
+  const IceEvaluation far = s.evaluate(hull, Pose2{0, -20, 0}, Twist2{1, 0, 0});
+  CHECK(far.contacts.zones.empty());
+}

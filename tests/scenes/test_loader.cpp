@@ -1,0 +1,441 @@
+// Ship and scene files: the shipped files give the paper's numbers in SI
+// (Su, Riska & Moan 2010, Table 1-2; MODEL.md section 2), and bad input is
+// refused with a message naming the file and the key (STYLE.md 6, 10).
+#include "levelice/scenes/loader.hpp"
+
+#include "levelice/error.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+namespace fs = std::filesystem;
+using namespace levelice;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+const std::string kScenes = LEVELICE_SCENES_DIR;
+const std::string kShip = kScenes + "/ships/tor_viking_ii.toml";
+
+/// A fresh folder under the system's temporary directory, removed at the end.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    static int counter = 0;
+    path = fs::temp_directory_path() /
+           ("levelice-test-scenes-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    const fs::path p = path / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+};
+
+/// A ship file with the struct defaults and the given waterline rows.
+std::string ship_with_waterline(const std::string& rows) {
+  return "name = \"test ship\"\n[hull]\nwaterline = [" + rows + "]\n";
+}
+
+/// A scene on the shipped ship file with `body` appended.
+std::string scene(const std::string& body) { return "ship = \"" + kShip + "\"\n" + body; }
+
+/// The InputError thrown by f (fails the test if none).
+template <class F>
+InputError error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e;
+  }
+  FAIL("no InputError thrown");
+  return InputError("", "", "");
+}
+
+}  // namespace
+
+TEST_CASE("shipped transit scene gives the paper's numbers in SI", "[scenes]") {
+  const Scenario s = load_scenario(kScenes + "/transit.toml");
+  CHECK(s.name == "transit");
+  CHECK(s.source == kScenes + "/transit.toml");
+  // paper Table 2
+  const ShipModel& ship = s.ship;
+  CHECK(ship.name == "Tor Viking II");
+  CHECK(ship.dims.lpp == Approx(75.20));
+  CHECK(ship.dims.lwl == Approx(85.02));
+  CHECK(ship.dims.beam == Approx(18.0));
+  CHECK(ship.dims.draught == Approx(6.5));
+  CHECK(ship.water.wetted_surface == Approx(1832.78));
+  CHECK(ship.mass.mass == Approx(5.79e6));
+  CHECK(ship.mass.inertia_zz == Approx(2.07e9));
+  CHECK(ship.mass.a11 == Approx(8.79e5));
+  CHECK(ship.mass.a22 == Approx(5.55e6));
+  CHECK(ship.mass.a66 == Approx(1.02e9));
+  CHECK(ship.mass.a26 == Approx(1.77e7));
+  CHECK(ship.propulsion.diameter == Approx(4.1));
+  CHECK(ship.propulsion.power == Approx(13.44e6));
+  CHECK(ship.propulsion.bollard_pull == Approx(1981620.0).epsilon(1e-12));  // 202 t x 1000 x 9.81
+  CHECK(ship.propulsion.open_water_speed == Approx(8.4369).margin(1e-4));   // 16.4 kn
+  CHECK(ship.rudder.count == 2);
+  CHECK(ship.rudder.max_angle == Approx(kPi / 4).epsilon(1e-15));
+  // Decisions of the ship file
+  CHECK(ship.dims.stem_angle == Approx(25.0 * kPi / 180));
+  CHECK(ship.dims.entrance_angle == Approx(30.0 * kPi / 180));
+  CHECK(ship.rudder.x == Approx(-37.6));
+  CHECK(ship.rudder.aspect_ratio == Approx(1.5));
+  CHECK(ship.water.crossflow_cd == Approx(0.74));
+  CHECK(ship.water.x_aft == Approx(ship.hull->x_min()));
+  CHECK(ship.water.x_fwd == Approx(ship.hull->x_max()));
+  // paper Table 1 and Section 4.4.1
+  CHECK(s.ice.thickness == Approx(0.6));
+  CHECK(s.ice.density == Approx(880.0));
+  CHECK(s.ice.youngs_modulus == Approx(5.4e9));
+  CHECK(s.ice.crushing_strength == Approx(2.3e6));
+  CHECK(s.ice.flexural_strength == Approx(0.55e6));
+  CHECK(s.ice.friction == Approx(0.15));
+  CHECK(s.ice.bending_cf == Approx(3.1));
+  CHECK(s.water.density == Approx(1025.0));
+  CHECK(s.initial.u == Approx(5.5));
+  CHECK(s.controls.propulsion == Approx(1.0));
+  CHECK(s.sheet.edge_angle == Approx(10.0 * kPi / 180));
+  CHECK(s.motion.mode == MotionSpec::Mode::free);
+  CHECK(s.run.duration == Approx(300.0));
+  CHECK(s.run.steady_from == Approx(100.0));
+  CHECK(default_scene_path() == kScenes + "/transit.toml");
+}
+
+TEST_CASE("shipped turning and towed scenes", "[scenes]") {
+  const Scenario turning = load_scenario(kScenes + "/turning.toml");
+  CHECK(turning.ice.thickness == Approx(0.6));
+  CHECK(turning.initial.u == Approx(5.5));
+  CHECK(turning.controls.propulsion == Approx(1.0));
+  CHECK(turning.controls.rudder_step_time == Approx(100.0));
+  CHECK(turning.controls.rudder_step_angle == Approx(kPi / 4).epsilon(1e-15));
+  CHECK(turning.run.duration == Approx(300.0));
+  CHECK(turning.run.steady_from == Approx(150.0));
+
+  const Scenario towed = load_scenario(kScenes + "/towed.toml");
+  CHECK(towed.ice.thickness == Approx(0.5));
+  CHECK(towed.motion.mode == MotionSpec::Mode::towed);
+  CHECK(towed.motion.towed_speed == Approx(5.0));
+  CHECK(towed.run.duration == Approx(60.0));
+  CHECK(towed.run.steady_from == Approx(10.0));
+  // keys left out keep the struct defaults
+  CHECK(towed.ice.radius_cl == IceProperties{}.radius_cl);
+  CHECK(towed.stepper.max_iterations == StepperOptions{}.max_iterations);
+}
+
+TEST_CASE("Tor Viking II hull is symmetric with a 43 deg stem", "[scenes]") {
+  const ShipModel ship = load_ship(kShip);
+  REQUIRE(ship.hull.has_value());
+  const Hull& hull = *ship.hull;
+  const std::size_t n = hull.size();
+  REQUIRE(n > 50);
+  // the stem is node 0, on the centreline, with phi = atan(tan 25 deg / sin 30 deg)
+  CHECK(hull.node(0).x() == 37.6);
+  CHECK(hull.node(0).y() == 0.0);
+  CHECK(hull.node_slope(0) * 180 / kPi == Approx(43.0).margin(0.1));
+  CHECK(hull.node_slope(0) == Approx(std::atan(std::tan(25 * kPi / 180) / std::sin(30 * kPi / 180))).margin(1e-4));
+  // exactly mirrored: node i and node n - i
+  for (std::size_t i = 1; i < n; ++i) {
+    INFO("node " << i);
+    CHECK(hull.node(i).x() == hull.node(n - i).x());
+    CHECK(hull.node(i).y() == -hull.node(n - i).y());
+    CHECK(hull.node_slope(i) == hull.node_slope(n - i));
+  }
+  CHECK(hull.x_max() == Approx(37.6));
+  CHECK(hull.x_min() == Approx(-39.5));
+  CHECK(hull.max_beam() == Approx(18.0));
+  CHECK(hull.area() > 0);  // counter-clockwise
+  // rudder area: DNV minimum A = T L / 100 (1 + 25 (B/L)^2), both rudders
+  const double L = 75.2, B = 18.0, T = 6.5;
+  CHECK(ship.rudder.area == Approx(T * L / 100 * (1 + 25 * (B / L) * (B / L))).margin(0.01));
+}
+
+TEST_CASE("waterline refusals name the file and hull.waterline", "[scenes]") {
+  const TempDir dir;
+  struct Case {
+    const char* what;
+    std::string rows;
+  };
+  const Case cases[] = {
+      {"not closed", "[0, 0, 90], [10, 0, 90], [10, 5, 90], [0, 5, 90]"},
+      {"self-intersecting", "[0, 0, 90], [10, 0, 90], [10, 10, 90], [6, -3, 90], [0, 10, 90], [0, 0, 90]"},
+      {"clockwise", "[0, 0, 90], [0, 5, 90], [10, 5, 90], [10, 0, 90], [0, 0, 90]"},
+      {"fewer than 3 nodes", "[0, 0, 90], [10, 0, 90], [0, 0, 90]"},
+      {"slope 0", "[0, 0, 90], [10, 0, 0], [10, 5, 90], [0, 5, 90], [0, 0, 90]"},
+      {"slope above 90 deg", "[0, 0, 90], [10, 0, 95], [10, 5, 90], [0, 5, 90], [0, 0, 90]"},
+      {"node of 2 numbers", "[0, 0, 90], [10, 0], [10, 5, 90], [0, 5, 90], [0, 0, 90]"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.what);
+    const std::string path = dir.write("ship.toml", ship_with_waterline(c.rows));
+    const InputError e = error_of([&] { load_ship(path); });
+    INFO(e.what());
+    CHECK(e.where() == path);
+    CHECK(std::string(e.what()).find(path) != std::string::npos);
+    CHECK(std::string(e.what()).find("hull.waterline") != std::string::npos);
+  }
+  // and a good square is accepted, with the other values at their defaults
+  const std::string good =
+      dir.write("ship.toml", ship_with_waterline("[5, 0, 30], [0, 5, 90], [-5, 0, 90], [0, -5, 90], [5, 0, 30]"));
+  const ShipModel ship = load_ship(good);
+  CHECK(ship.hull->size() == 4);
+  CHECK(ship.mass.mass == MassProperties{}.mass);
+  // the slope check of the loader names the node and the degrees
+  const std::string steep = dir.write("ship.toml", ship_with_waterline("[5, 0, 95], [0, 5, 90], [-5, 0, 90], [5, 0, 95]"));
+  CHECK_THROWS_WITH(load_ship(steep), Catch::Contains("node 0") && Catch::Contains("(0, 90] deg") &&
+                                          Catch::Contains("got 95"));
+}
+
+TEST_CASE("a ship file without a waterline is refused", "[scenes]") {
+  const TempDir dir;
+  const std::string path = dir.write("ship.toml", "name = \"no hull\"\n[mass]\nmass = 1e6\n");
+  const InputError e = error_of([&] { load_ship(path); });
+  CHECK(e.where() == path);
+  CHECK(e.key() == "hull.waterline");
+}
+
+TEST_CASE("ship values out of range are reported under the file's key", "[scenes]") {
+  const TempDir dir;
+  const std::string hull = "\n[hull]\nwaterline = [[5, 0, 30], [0, 5, 90], [-5, 0, 90], [0, -5, 90], [5, 0, 30]]\n";
+  const std::string path = dir.write("ship.toml", "[propulsion]\nbollard_pull_t = -1" + hull);
+  const InputError e = error_of([&] { load_ship(path); });
+  INFO(e.what());
+  CHECK(e.where() == path);
+  CHECK(e.key() == "propulsion.bollard_pull_t");
+}
+
+TEST_CASE("scene values out of range are refused naming file and key", "[scenes]") {
+  const TempDir dir;
+  struct Case {
+    std::string body, key, text;
+  };
+  const Case cases[] = {
+      {"[ice]\nthickness = 0\n", "ice.thickness", "got 0"},
+      {"[ice]\nthickness = -0.5\n", "ice.thickness", "got -0.5"},
+      {"[ice]\ncrushing_strength = -2.3e6\n", "ice.crushing_strength", "-2.3e+06"},
+      {"[ice_sheet]\nnode_spacing = 0\n", "ice_sheet.node_spacing", "> 0 and <= 10 m (got 0 m)"},
+      {"[stepper]\ndt = 0.2\n", "stepper.dt", "> 0 and <= 0.1 s (got 0.2 s)"},
+      {"[stepper]\ntolerance = 1\n", "stepper.tolerance", "got 1"},
+      {"[stepper]\nmax_iterations = 0\n", "stepper.max_iterations", "got 0"},
+      {"[controls]\nrudder_deg = 50\n", "controls.rudder_deg", "within +-45 deg"},
+      {"[controls]\nrudder_step_deg = -46\n", "controls.rudder_step_deg", "got -46 deg"},
+      {"[controls]\nautopilot_kd = -1\n", "controls.autopilot_kd", ">= 0"},
+      {"[controls]\npropulsion = 1.5\n", "controls.propulsion", "[0, 1]"},
+      {"[motion]\nmode = \"towed\"\ntowed_speed = 0\n", "motion.towed_speed", "> 0 m/s"},
+      {"[run]\nduration = 100\nsteady_from = 100\n", "run.steady_from", "[0, 100) s (got 100 s)"},
+      {"[run]\nrecord_every = 0\n", "run.record_every", ">= 1"},
+      {"[ice_sheet]\nedge_angle_deg = 90\n", "ice_sheet.edge_angle_deg", "(-90, 90) deg"},
+      {"[ice]\nmin_opening_angle_deg = 0\n", "ice.min_opening_angle_deg", "deg"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = dir.write("scene.toml", scene(c.body));
+    const InputError e = error_of([&] { load_scenario(path); });
+    INFO(c.body << " -> " << e.what());
+    CHECK(e.where() == path);
+    CHECK(e.key() == c.key);
+    CHECK(e.message().find(c.text) != std::string::npos);
+  }
+}
+
+TEST_CASE("unknown keys are refused with the nearest valid key", "[scenes]") {
+  const TempDir dir;
+  const std::string misspelt = dir.write("scene.toml", scene("[ice]\nthicknes = 0.5\n"));
+  const InputError e = error_of([&] { load_scenario(misspelt); });
+  CHECK(e.where() == misspelt);
+  CHECK(e.key() == "ice.thicknes");
+  CHECK_THAT(e.message(), Catch::Contains("unknown key") && Catch::Contains("line 3") &&
+                              Catch::Contains("did you mean 'ice.thickness'?"));
+
+  const std::string section = dir.write("scene.toml", scene("[icee]\nthickness = 0.5\n"));
+  const InputError e2 = error_of([&] { load_scenario(section); });
+  CHECK(e2.key() == "icee.thickness");
+  CHECK_THAT(e2.message(), Catch::Contains("'ice.thickness'"));
+
+  // ship-file keys in the ship file: the suggestion comes from the ship keys
+  const std::string ship = dir.write("ship.toml", "[rudder]\nmax_angle = 45\n");
+  const InputError e3 = error_of([&] { load_ship(ship); });
+  CHECK(e3.where() == ship);
+  CHECK(e3.key() == "rudder.max_angle");
+  CHECK_THAT(e3.message(), Catch::Contains("'rudder.max_angle_deg'"));
+}
+
+TEST_CASE("wrong value types are refused naming the expected type", "[scenes]") {
+  const TempDir dir;
+  struct Case {
+    std::string body, key, expected;
+  };
+  const Case cases[] = {
+      {"[ice]\nthickness = \"thick\"\n", "ice.thickness", "expected a number, got a string"},
+      {"[controls]\nautopilot = 1\n", "controls.autopilot", "expected a boolean"},
+      {"[stepper]\nmax_iterations = 2.5\n", "stepper.max_iterations", "expected an integer"},
+      {"[motion]\nmode = \"flying\"\n", "motion.mode", "expected \"free\" or \"towed\""},
+      {"[ice]\nthickness = nan\n", "ice.thickness", "finite"},
+      {"ice = 3\n", "ice", "expected a table"},
+      {"[ice.thickness]\nx = 1\n", "ice.thickness", "expected a number, got a table"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = dir.write("scene.toml", scene(c.body));
+    const InputError e = error_of([&] { load_scenario(path); });
+    INFO(c.body << " -> " << e.what());
+    CHECK(e.where() == path);
+    CHECK(e.key() == c.key);
+    CHECK_THAT(e.message(), Catch::Contains(c.expected));
+  }
+}
+
+TEST_CASE("a TOML syntax error names the file and line", "[scenes]") {
+  const TempDir dir;
+  const std::string path = dir.write("scene.toml", scene("[ice]\nthickness = = 0.5\n"));
+  const InputError e = error_of([&] { load_scenario(path); });
+  CHECK(e.where() == path);
+  CHECK_THAT(e.what(), Catch::Contains(path) && Catch::Contains("syntax error") && Catch::Contains("line 3"));
+}
+
+TEST_CASE("missing scene and ship files are refused naming the path", "[scenes]") {
+  const TempDir dir;
+  const std::string missing_scene = (dir.path / "nope.toml").string();
+  const InputError e = error_of([&] { load_scenario(missing_scene); });
+  CHECK_THAT(e.what(), Catch::Contains(missing_scene) && Catch::Contains("no such file"));
+
+  const std::string path = dir.write("scene.toml", "ship = \"ships/missing.toml\"\n");
+  const InputError e2 = error_of([&] { load_scenario(path); });
+  CHECK(e2.where() == path);
+  CHECK(e2.key() == "ship");
+  CHECK_THAT(e2.message(), Catch::Contains((dir.path / "ships/missing.toml").string()));
+
+  const std::string no_ship = dir.write("scene.toml", "[ice]\nthickness = 0.5\n");
+  const InputError e3 = error_of([&] { load_scenario(no_ship); });
+  CHECK(e3.key() == "ship");
+  CHECK_THAT(e3.message(), Catch::Contains("missing"));
+
+  CHECK_THROWS_WITH(load_ship(dir.path.string()), Catch::Contains("not a regular file"));
+}
+
+TEST_CASE("the ship path is relative to the scene file", "[scenes]") {
+  const TempDir dir;
+  fs::create_directories(dir.path / "ships");
+  dir.write("ships/box.toml",
+            ship_with_waterline("[5, 0, 30], [0, 5, 90], [-5, 0, 90], [0, -5, 90], [5, 0, 30]"));
+  const std::string path = dir.write("my_scene.toml", "ship = \"ships/box.toml\"\n[ice]\nthickness = 0.7\n");
+  const Scenario s = load_scenario(path);
+  CHECK(s.name == "my_scene");  // defaults to the file's stem
+  CHECK(s.ship.name == "test ship");
+  CHECK(s.ice.thickness == Approx(0.7));
+  // an error inside the ship file names the ship file
+  dir.write("ships/box.toml", "[mass]\nmas = 1\n");
+  const InputError e = error_of([&] { load_scenario(path); });
+  CHECK(e.where() == (dir.path / "ships/box.toml").string());
+  CHECK(e.key() == "mass.mas");
+}
+
+TEST_CASE("apply_override sets a value with the file's conversions", "[scenes]") {
+  Scenario s = load_scenario(default_scene_path());
+  apply_override(s, "ice.thickness", "0.8");
+  CHECK(s.ice.thickness == Approx(0.8));
+  apply_override(s, "controls.rudder_deg", "-20");
+  CHECK(s.controls.rudder == Approx(-20 * kPi / 180));
+  apply_override(s, "motion.mode", "towed");  // a bare word is taken as a string
+  CHECK(s.motion.mode == MotionSpec::Mode::towed);
+  apply_override(s, "motion.mode", "\"free\"");
+  CHECK(s.motion.mode == MotionSpec::Mode::free);
+  apply_override(s, "controls.autopilot", "false");
+  CHECK_FALSE(s.controls.autopilot);
+  apply_override(s, "ship.propulsion.bollard_pull_t", "210");
+  CHECK(s.ship.propulsion.bollard_pull == Approx(210 * 9810.0));
+  CHECK(s.source == default_scene_path());
+
+  apply_overrides(s, {"run.duration = 500", "run.steady_from=400"});
+  CHECK(s.run.duration == Approx(500));
+  CHECK(s.run.steady_from == Approx(400));
+}
+
+TEST_CASE("apply_override refuses bad keys and values and changes nothing", "[scenes]") {
+  Scenario s = load_scenario(default_scene_path());
+  const double h = s.ice.thickness;
+
+  const InputError unknown = error_of([&] { apply_override(s, "ice.thicknes", "0.8"); });
+  CHECK(unknown.where() == "--set");
+  CHECK(unknown.key() == "ice.thicknes");
+  CHECK_THAT(unknown.message(), Catch::Contains("did you mean 'ice.thickness'?"));
+
+  const InputError range = error_of([&] { apply_override(s, "ice.thickness", "-1"); });
+  CHECK(range.where() == "--set");
+  CHECK(range.key() == "ice.thickness");
+  CHECK(s.ice.thickness == h);
+  CHECK(s.source == default_scene_path());
+
+  const InputError type = error_of([&] { apply_override(s, "ice.thickness", "0.8m"); });
+  CHECK(type.key() == "ice.thickness");
+  CHECK_THAT(type.message(), Catch::Contains("expected a number"));
+
+  const InputError rudder = error_of([&] { apply_override(s, "controls.rudder_step_deg", "60"); });
+  CHECK(rudder.where() == "--set");
+  CHECK(rudder.key() == "controls.rudder_step_deg");
+
+  const InputError ship = error_of([&] { apply_override(s, "ship.rudder.area", "-3"); });
+  CHECK(ship.where() == "--set");
+  CHECK(ship.key() == "ship.rudder.area");
+
+  CHECK_THROWS_AS(apply_overrides(s, {"ice.thickness"}), InputError);
+  // a failing list changes nothing, even its good entries
+  CHECK_THROWS_AS(apply_overrides(s, {"ice.thickness=0.9", "stepper.dt=1"}), InputError);
+  CHECK(s.ice.thickness == h);
+}
+
+TEST_CASE("scenario_keys lists every scene key once", "[scenes]") {
+  const std::vector<std::string> keys = scenario_keys();
+  const std::set<std::string> unique(keys.begin(), keys.end());
+  CHECK(unique.size() == keys.size());
+  for (const char* k : {"name", "ship", "ice.thickness", "ice.min_opening_angle_deg", "ice_sheet.node_spacing",
+                        "initial.heading_deg", "initial.yaw_rate_degps", "controls.autopilot_heading_deg",
+                        "motion.mode", "stepper.dt", "run.record_every", "ship.rudder.area",
+                        "ship.hull.waterline", "ship.propulsion.bollard_pull_t"})
+    CHECK(unique.count(k) == 1);
+  // every key can be set from the command line with a value of its type
+  Scenario s = load_scenario(default_scene_path());
+  for (const std::string& k : keys) {
+    if (k == "ship" || k == "ship.hull.waterline" || k == "name" || k == "ship.name" || k == "motion.mode")
+      continue;
+    INFO(k);
+    const bool is_bool = k == "controls.autopilot" || k == "stepper.coriolis" || k == "stepper.locate_breaks";
+    const bool is_int = k.find("count") != std::string::npos || k == "stepper.max_iterations" ||
+                        k == "run.record_every";
+    // a value far out of range is refused with the key the user typed, or accepted
+    try {
+      apply_override(s, k, is_bool ? "true" : is_int ? "-7" : "-1e30");
+    } catch (const InputError& e) {
+      CHECK(e.where() == "--set");
+      // the key typed, or its section (e.g. "ship.mass": M + A not positive definite)
+      CHECK((e.key() == k || k.compare(0, e.key().size() + 1, e.key() + ".") == 0));
+    }
+  }
+}
+
+TEST_CASE("apply_override can replace the ship file, relative to the working directory", "[scenes]") {
+  const TempDir dir;
+  const std::string box =
+      dir.write("box.toml", ship_with_waterline("[5, 0, 30], [0, 5, 90], [-5, 0, 90], [0, -5, 90], [5, 0, 30]"));
+  Scenario s = load_scenario(default_scene_path());
+  apply_override(s, "ship", box);  // a bare path is read as a string
+  CHECK(s.ship.name == "test ship");
+  const InputError e = error_of([&] { apply_override(s, "ship", "\"/no/such/ship.toml\""); });
+  CHECK(e.where() == "--set");
+  CHECK(e.key() == "ship");
+  CHECK_THAT(e.message(), Catch::Contains("/no/such/ship.toml"));
+}
