@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package that levelice's build, tests and tools need.
+# Run as root.  When every package is already installed it does nothing (no
+# apt, no network), so a rerun is fast and works offline.
+#   usage: bash tools/setup-debian.sh
+set -euo pipefail
+
+packages=(
+  # build
+  build-essential cmake ninja-build pkg-config git python3
+  # libraries of the build and the tests
+  libbullet-dev libeigen3-dev catch2 libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
+  # off-screen rendering, videos and plots (later work)
+  libosmesa6-dev libpng-dev ffmpeg gnuplot-nox
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  # "ii" = wanted install, installed; anything else (absent, half-installed) counts as missing
+  if ! dpkg-query -W -f='${db:Status-Abbrev}\n' "$p" 2>/dev/null | grep -q '^ii'; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup-debian: all ${#packages[@]} packages installed"
+  exit 0
+fi
+
+echo "setup-debian: missing packages: ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  echo "setup-debian: not root, cannot install them; run 'bash tools/setup-debian.sh' as root" >&2
+  echo "  (or: apt-get install ${missing[*]})" >&2
+  exit 1
+fi
+
+export DEBIAN_FRONTEND=noninteractive
+apt-get update
+apt-get install -y --no-install-recommends "${missing[@]}"
+echo "setup-debian: installed ${missing[*]}"
