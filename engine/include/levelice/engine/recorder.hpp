@@ -1,0 +1,66 @@
+// Recording a run: a CSV time series (one column per named quantity, unit in
+// the header, numbers in shortest round-trip form so that the same run writes
+// the same bytes) and the steady-window statistics of the summary.
+#pragma once
+
+#include "levelice/engine/simulation.hpp"
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace levelice {
+
+/// Shortest decimal form that reads back to the same double.
+std::string format_number(double v);
+
+class TimeSeriesWriter {
+ public:
+  explicit TimeSeriesWriter(std::ostream& out);
+  /// Writes the header line.
+  void header();
+  /// Writes one row for the simulation's current state.
+  void row(const ShipSimulation& sim);
+  static std::vector<std::string> columns();
+
+ private:
+  std::ostream& out_;
+  std::string line_;
+};
+
+/// Means over the steady window [steady_from, duration] (MODEL.md §9).
+struct SteadyStatistics {
+  double window_start = 0, window_end = 0;
+  long samples = 0;
+  double ice_resistance = 0;     ///< mean -F1ice, N
+  double breaking_resistance = 0;///< mean -F1brk, N
+  double displacing_resistance = 0; ///< mean -F1 of the displacing force, N
+  double surge_speed = 0, sway_speed = 0, yaw_rate = 0;  ///< means, m/s, m/s, rad/s
+  double net_thrust = 0;         ///< mean Tnet, N
+  double total_surge_force = 0;  ///< mean F1 total, N
+  double ice_sway_force = 0, ice_yaw_moment = 0;  ///< means, N, N m
+  double ice_resistance_std = 0; ///< standard deviation of -F1ice, N
+  /// turning diameter from a least-squares circle through the steady track
+  /// (NaN when the track does not turn through at least 90 degrees), m
+  double turning_diameter = 0;
+  double heading_change = 0;     ///< over the window, rad
+};
+
+class SteadyAccumulator {
+ public:
+  explicit SteadyAccumulator(double window_start) : start_(window_start) {}
+  void add(const ShipSimulation& sim);
+  SteadyStatistics result() const;
+
+ private:
+  double start_;
+  SteadyStatistics s_;
+  double sum_sq_ice_ = 0;
+  double psi0_ = 0, psi1_ = 0;
+  bool first_ = true;
+  // circle fit sums (Kasa): x, y, x^2, y^2, xy, x^3+xy^2, y^3+x^2y, relative to the first point
+  double x0_ = 0, y0_ = 0;
+  double sx_ = 0, sy_ = 0, sxx_ = 0, syy_ = 0, sxy_ = 0, sxz_ = 0, syz_ = 0, sz_ = 0;
+};
+
+}  // namespace levelice

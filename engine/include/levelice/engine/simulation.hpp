@@ -1,0 +1,123 @@
+// The ship in ice, stepped by the paper's Newmark iteration (MODEL.md §8).
+// Bullet-free: the Bullet adapters (bullet_world.hpp) call step() from a
+// btActionInterface, so the standalone and the attached ways of running go
+// through this one code path.
+//
+// Design note -- one step (DESIGN.md):
+//   controls(t)                       zero-order hold over the step
+//   ice.prepare(pose)                 refine the edge near the hull
+//   advance over the step:
+//     predict nu_dot(k+1) = nu_dot(k)
+//     repeat                          (the paper's iteration, Eq. 35)
+//       trial state (Eq. 29-30) -> contacts, loads, all forces -> tau
+//       nu_dot(k+1) = (M + A)^-1 tau
+//     until |tau(i) - tau(i-1)| / |tau(i)| < eps (norm of F1, F2, F6/Lpp)
+//   if some zone's FV >= Pf at the end (MODEL.md §8, §10.2):
+//     locate the fraction f of the step at which the first zone reaches
+//     FV = Pf (regula falsi on FV/Pf - 1 over converged sub-steps), commit
+//     the breaks at t + f dt, then advance over the rest of the step
+//   else commit at the end (crushed-ice clearing)
+//   after a commit that changed the ice, nu_dot(k+1) is re-evaluated under
+//   the new edge, so that the next step starts from the right acceleration
+//   check every force and state is finite (NumericalError otherwise)
+// Non-converged iterations are counted, never hidden.
+#pragma once
+
+#include "levelice/engine/controls.hpp"
+#include "levelice/engine/newmark.hpp"
+#include "levelice/engine/scenario.hpp"
+#include "levelice/engine/ship_forces.hpp"
+#include "levelice/ice/ice_sheet.hpp"
+
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace levelice {
+
+/// Numerical trouble at run time: names the step, the time and the quantity.
+class NumericalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct StepStats {
+  int iterations = 0;        ///< force evaluations in the Newmark iterations of this step
+  bool converged = true;     ///< every iteration of the step converged
+  int located_breaks = 0;    ///< break events located inside the step
+  std::size_t breaks = 0;    ///< wedges broken in this step
+  std::size_t cleared = 0;   ///< crushed-ice nodes cleared in this step
+  double residual = 0;       ///< last relative force change (Eq. 35)
+};
+
+/// Counters over the run (MODEL.md §8: reported, never hidden).
+struct RunCounters {
+  long steps = 0;
+  long iterations = 0;
+  long nonconverged_steps = 0;
+  long breaks = 0;
+  long located_breaks = 0;
+  long far_conflicts = 0;
+  long refined_nodes = 0;
+};
+
+class ShipSimulation {
+ public:
+  /// Validates the scenario (InputError) and sets up ship, ice and state.
+  explicit ShipSimulation(const Scenario& scenario);
+
+  /// Advances by stepper.dt.  Throws NumericalError on NaN/inf.
+  void step();
+
+  double dt() const { return scenario_.stepper.dt; }
+  double time() const { return static_cast<double>(counters_.steps) * scenario_.stepper.dt; }
+  const Scenario& scenario() const { return scenario_; }
+  const ShipModel& ship() const { return scenario_.ship; }
+  const Hull& hull() const { return *scenario_.ship.hull; }
+  const KinematicState& state() const { return state_; }
+  const ForceBuffers& forces() const { return forces_; }      ///< at state()
+  const ControlState& controls() const { return controls_; }  ///< of the last step
+  const StepStats& last_step() const { return last_; }
+  const RunCounters& counters() const { return counters_; }
+  /// contacts and loads at state() (after the last commit)
+  const IceEvaluation& ice_evaluation() const { return eval_; }
+  const IceSheet* ice() const { return ice_ ? &*ice_ : nullptr; }
+  /// Lindqvist's Rs used in the displacing force, N
+  double submersion_resistance() const { return ctx_.submersion_resistance; }
+  const Mat3& mass_matrix() const { return mass_; }
+
+  /// Breaks since the last call (time, wedge, area, outline).
+  std::vector<BreakEvent> take_breaks();
+
+  /// Replaces the scenario's controls from now on (API users, e.g. a joystick).
+  void set_controls(std::optional<ControlState> c) { override_ = c; }
+
+ private:
+  struct Advance {
+    KinematicState state;
+    ForceBuffers forces;
+    IceEvaluation eval;
+    int iterations = 0;
+    bool converged = true;
+    double residual = 0;
+  };
+  Advance advance(const KinematicState& s, const ControlState& c, double h) const;
+  void reevaluate(KinematicState& s);
+  void check_finite(const KinematicState& s, const ForceBuffers& f) const;
+
+  Scenario scenario_;
+  std::optional<IceSheet> ice_;
+  ForceContext ctx_;
+  Mat3 mass_, mass_inv_;
+  KinematicState state_;
+  ForceBuffers forces_;
+  IceEvaluation eval_;
+  ControlState controls_;
+  std::optional<ControlState> override_;
+  StepStats last_;
+  RunCounters counters_;
+  double towed_heading_ = 0;
+};
+
+}  // namespace levelice

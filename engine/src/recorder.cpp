@@ -1,0 +1,123 @@
+#include "levelice/engine/recorder.hpp"
+
+#include <Eigen/Dense>
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+namespace levelice {
+
+std::string format_number(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+TimeSeriesWriter::TimeSeriesWriter(std::ostream& out) : out_(out) {}
+
+std::vector<std::string> TimeSeriesWriter::columns() {
+  return {"t[s]", "x[m]", "y[m]", "psi[rad]", "u[m/s]", "v[m/s]", "r[rad/s]",
+          "u_dot[m/s2]", "v_dot[m/s2]", "r_dot[rad/s2]",
+          "F1_brk[N]", "F2_brk[N]", "F6_brk[N m]",
+          "F1_disp[N]", "F2_disp[N]",
+          "F1_ice[N]", "F2_ice[N]", "F6_ice[N m]",
+          "F1_prop[N]", "F1_rud[N]", "F2_rud[N]", "F6_rud[N m]",
+          "F2_cross[N]", "F6_cross[N m]",
+          "F1_cor[N]", "F2_cor[N]", "F6_cor[N m]",
+          "F1_tot[N]", "F2_tot[N]", "F6_tot[N m]", "F1_ittc[N]",
+          "rudder[rad]", "propulsion[-]", "rudder_flow[m/s]",
+          "iterations[-]", "converged[-]", "breaks[-]", "contact_nodes[-]", "zones[-]",
+          "contact_area[m2]"};
+}
+
+void TimeSeriesWriter::header() {
+  const auto c = columns();
+  for (std::size_t i = 0; i < c.size(); ++i) out_ << (i ? "," : "") << c[i];
+  out_ << '\n';
+}
+
+void TimeSeriesWriter::row(const ShipSimulation& sim) {
+  const KinematicState& s = sim.state();
+  const ForceBuffers& f = sim.forces();
+  const Vec3 ice = f.ice();
+  const IceEvaluation& e = sim.ice_evaluation();
+  const double vals[] = {sim.time(), s.eta.x, s.eta.y, s.eta.psi, s.nu(0), s.nu(1), s.nu(2),
+                         s.nu_dot(0), s.nu_dot(1), s.nu_dot(2),
+                         f.ice_breaking(0), f.ice_breaking(1), f.ice_breaking(2),
+                         f.ice_displacing(0), f.ice_displacing(1),
+                         ice(0), ice(1), ice(2),
+                         f.propeller(0), f.rudder(0), f.rudder(1), f.rudder(2),
+                         f.crossflow(1), f.crossflow(2),
+                         f.coriolis(0), f.coriolis(1), f.coriolis(2),
+                         f.total(0), f.total(1), f.total(2), f.ittc_surge,
+                         sim.controls().rudder, sim.controls().propulsion, f.rudder_flow_speed,
+                         static_cast<double>(sim.last_step().iterations),
+                         sim.last_step().converged ? 1.0 : 0.0,
+                         static_cast<double>(sim.last_step().breaks),
+                         static_cast<double>(e.contacts.nodes_in_contact()),
+                         static_cast<double>(e.contacts.zones.size()), e.loads.area};
+  line_.clear();
+  for (std::size_t i = 0; i < std::size(vals); ++i) {
+    if (i) line_ += ',';
+    line_ += format_number(vals[i]);
+  }
+  line_ += '\n';
+  out_ << line_;
+}
+
+void SteadyAccumulator::add(const ShipSimulation& sim) {
+  const double t = sim.time();
+  if (t < start_ - 1e-9) return;
+  const KinematicState& st = sim.state();
+  const ForceBuffers& f = sim.forces();
+  if (first_) {
+    s_.window_start = t;
+    psi0_ = st.eta.psi;
+    x0_ = st.eta.x;
+    y0_ = st.eta.y;
+    first_ = false;
+  }
+  s_.window_end = t;
+  psi1_ = st.eta.psi;
+  ++s_.samples;
+  const double ice = -f.ice()(0);
+  s_.ice_resistance += ice;
+  sum_sq_ice_ += ice * ice;
+  s_.breaking_resistance += -f.ice_breaking(0);
+  s_.displacing_resistance += -f.ice_displacing(0);
+  s_.surge_speed += st.nu(0);
+  s_.sway_speed += st.nu(1);
+  s_.yaw_rate += st.nu(2);
+  s_.net_thrust += f.propeller(0);
+  s_.total_surge_force += f.total(0);
+  s_.ice_sway_force += f.ice()(1);
+  s_.ice_yaw_moment += f.ice()(2);
+  const double x = st.eta.x - x0_, y = st.eta.y - y0_, z = x * x + y * y;
+  sx_ += x; sy_ += y; sxx_ += x * x; syy_ += y * y; sxy_ += x * y;
+  sxz_ += x * z; syz_ += y * z; sz_ += z;
+}
+
+SteadyStatistics SteadyAccumulator::result() const {
+  SteadyStatistics r = s_;
+  if (r.samples == 0) return r;
+  const double n = static_cast<double>(r.samples);
+  for (double* v : {&r.ice_resistance, &r.breaking_resistance, &r.displacing_resistance,
+                    &r.surge_speed, &r.sway_speed, &r.yaw_rate, &r.net_thrust,
+                    &r.total_surge_force, &r.ice_sway_force, &r.ice_yaw_moment})
+    *v /= n;
+  r.ice_resistance_std = std::sqrt(std::max(0.0, sum_sq_ice_ / n - r.ice_resistance * r.ice_resistance));
+  r.heading_change = psi1_ - psi0_;
+  r.turning_diameter = std::numeric_limits<double>::quiet_NaN();
+  if (std::abs(r.heading_change) >= 0.5 * 3.14159265358979323846) {
+    // Kasa fit: x^2 + y^2 + D x + E y + F = 0 in least squares
+    Eigen::Matrix3d A;
+    A << sxx_, sxy_, sx_, sxy_, syy_, sy_, sx_, sy_, n;
+    const Eigen::Vector3d b(-sxz_, -syz_, -sz_);
+    const Eigen::Vector3d p = A.ldlt().solve(b);
+    const double rad2 = 0.25 * (p(0) * p(0) + p(1) * p(1)) - p(2);
+    if (rad2 > 0) r.turning_diameter = 2 * std::sqrt(rad2);
+  }
+  return r;
+}
+
+}  // namespace levelice

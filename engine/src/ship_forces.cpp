@@ -1,0 +1,40 @@
+#include "levelice/engine/ship_forces.hpp"
+
+#include "levelice/ice/lindqvist.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace levelice {
+
+ForceBuffers assemble_forces(const ForceContext& ctx, const KinematicState& s,
+                             const ControlState& c, IceEvaluation* eval) {
+  const ShipModel& ship = *ctx.ship;
+  const Twist2 nu = s.twist();
+  ForceBuffers f;
+  if (ctx.ice) {
+    IceEvaluation local;
+    IceEvaluation& e = eval ? *eval : local;
+    e = ctx.ice->evaluate(*ctx.hull, s.eta, nu);
+    f.ice_breaking = e.loads.tau;
+    const Vec2 v_rel_B = Vec2(nu.u, nu.v) - s.eta.rotate_to_body(ctx.ice->drift_E);
+    const Vec2 stem_E = s.eta.to_earth({ctx.hull->x_max(), 0.0});
+    const double inside = (stem_E - ctx.edge_point).dot(ctx.edge_normal);
+    const double ramp = std::clamp(inside / ship.water.waterline_length, 0.0, 1.0);
+    const Vec2 fd = ice_displacing_force(ramp * ctx.submersion_resistance,
+                                         ship.water.waterline_length, *ctx.water, v_rel_B);
+    f.ice_displacing = Vec3(fd.x(), fd.y(), 0.0);
+  }
+  const double thrust = propeller_thrust(ship.propulsion, nu.u, c.propulsion);
+  f.propeller = Vec3(net_thrust(ship.propulsion, nu.u, c.propulsion), 0, 0);
+  const RudderState rs = rudder_forces(ship.rudder, ship.propulsion, *ctx.water, nu, c.rudder, thrust);
+  f.rudder = rs.tau;
+  f.rudder_flow_speed = rs.flow_speed;
+  f.crossflow = crossflow_forces(ship.water, *ctx.water, nu);
+  f.ittc_surge = ittc_surge_friction(ship.water, *ctx.water, nu.u);
+  if (ctx.coriolis) f.coriolis = coriolis_forces(ship.mass, nu);
+  f.total = f.ice_breaking + f.ice_displacing + f.propeller + f.rudder + f.crossflow + f.coriolis;
+  return f;
+}
+
+}  // namespace levelice

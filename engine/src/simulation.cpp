@@ -1,0 +1,198 @@
+// The Newmark iteration with bending failures located inside the step.
+// See the design note in simulation.hpp.
+#include "levelice/engine/simulation.hpp"
+
+#include "levelice/ice/lindqvist.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace levelice {
+namespace {
+
+double scaled_norm(const Vec3& t, double length) {
+  return std::sqrt(t(0) * t(0) + t(1) * t(1) + (t(2) / length) * (t(2) / length));
+}
+
+double ratio_of(const IceEvaluation& e) { return e.loads.max_break_ratio(); }
+
+}  // namespace
+
+ShipSimulation::ShipSimulation(const Scenario& scenario) : scenario_(scenario) {
+  scenario_.validate();
+  const ShipModel& ship = scenario_.ship;
+  mass_ = ship.mass.total();
+  mass_inv_ = mass_.inverse();
+  ctx_.ship = &scenario_.ship;
+  ctx_.hull = &*scenario_.ship.hull;
+  ctx_.water = &scenario_.water;
+  ctx_.coriolis = scenario_.stepper.coriolis;
+
+  const InitialState& in = scenario_.initial;
+  state_.eta = Pose2{in.x, in.y, in.heading};
+  if (scenario_.motion.mode == MotionSpec::Mode::towed) {
+    towed_heading_ = in.heading;
+    state_.nu = Vec3(scenario_.motion.towed_speed, 0, 0);
+  } else {
+    state_.nu = Vec3(in.u, in.v, in.r);
+  }
+
+  // the level ice: a straight edge edge_distance ahead of the stem (MODEL.md §3)
+  const IceSheetSpec& sh = scenario_.sheet;
+  const Vec2 dir(std::cos(in.heading), std::sin(in.heading));
+  const Vec2 point = state_.eta.to_earth({hull().x_max(), 0.0}) + sh.edge_distance * dir;
+  ice_.emplace(IceSheet::straight(IceModel::make(scenario_.ice, scenario_.water), point,
+                                  in.heading, sh.edge_angle, sh.half_width, sh.node_spacing));
+  ctx_.ice = &*ice_;
+  ctx_.edge_point = point;
+  ctx_.edge_normal = Vec2(std::cos(in.heading + sh.edge_angle), std::sin(in.heading + sh.edge_angle));
+  LindqvistHull lh;
+  lh.length = ship.dims.lpp;
+  lh.beam = ship.dims.beam;
+  lh.draught = ship.dims.draught;
+  lh.stem_angle = ship.dims.stem_angle;
+  lh.entrance_angle = ship.dims.entrance_angle;
+  ctx_.submersion_resistance = lindqvist(lh, scenario_.ice, scenario_.water, 0.0).submersion;
+
+  ice_->prepare(hull(), state_.eta, 2.0);
+  controls_ = override_ ? *override_
+                        : controls_at(scenario_.controls, ship.rudder.max_angle, 0.0, state_);
+  reevaluate(state_);
+  check_finite(state_, forces_);
+}
+
+void ShipSimulation::reevaluate(KinematicState& s) {
+  forces_ = assemble_forces(ctx_, s, controls_, &eval_);
+  if (scenario_.motion.mode == MotionSpec::Mode::towed) s.nu_dot = Vec3::Zero();
+  else s.nu_dot = mass_inv_ * forces_.total;
+}
+
+ShipSimulation::Advance ShipSimulation::advance(const KinematicState& s, const ControlState& c,
+                                                double h) const {
+  Advance a;
+  if (scenario_.motion.mode == MotionSpec::Mode::towed) {
+    // prescribed motion: constant speed along the initial heading
+    a.state = s;
+    const double u = scenario_.motion.towed_speed;
+    a.state.eta.x += u * h * std::cos(towed_heading_);
+    a.state.eta.y += u * h * std::sin(towed_heading_);
+    a.state.eta.psi = towed_heading_;
+    a.state.nu = Vec3(u, 0, 0);
+    a.state.nu_dot = Vec3::Zero();
+    a.forces = assemble_forces(ctx_, a.state, c, &a.eval);
+    a.iterations = 1;
+    return a;
+  }
+  const double length = scenario_.ship.dims.lpp;
+  const StepperOptions& opt = scenario_.stepper;
+  Vec3 acc = s.nu_dot;                    // predictor: nu_dot(k+1) = nu_dot(k)
+  Vec3 tau_prev = mass_ * acc;            // the force the predictor assumes
+  a.converged = false;
+  for (int i = 0; i < opt.max_iterations; ++i) {
+    const KinematicState trial = newmark_advance(s, acc, h);
+    a.forces = assemble_forces(ctx_, trial, c, &a.eval);
+    ++a.iterations;
+    const Vec3& tau = a.forces.total;
+    const double scale = std::max({scaled_norm(tau, length), scaled_norm(tau_prev, length), 1.0});
+    a.residual = scaled_norm(tau - tau_prev, length) / scale;   // Eq. 35
+    tau_prev = tau;
+    acc = mass_inv_ * tau;
+    if (a.residual < opt.tolerance) { a.converged = true; break; }
+  }
+  a.state = newmark_advance(s, acc, h);
+  return a;
+}
+
+void ShipSimulation::step() {
+  const StepperOptions& opt = scenario_.stepper;
+  const double t0 = time();
+  const double dt = opt.dt;
+  controls_ = override_ ? *override_
+                        : controls_at(scenario_.controls, scenario_.ship.rudder.max_angle, t0, state_);
+  // refine well ahead of the hull: a step moves it by far less than 2 m
+  const double margin = 2.0 + 2.0 * dt * state_.nu.head<2>().norm();
+  counters_.refined_nodes += static_cast<long>(ice_->prepare(hull(), state_.eta, margin));
+
+  StepStats st;
+  KinematicState s = state_;
+  double start_ratio = ratio_of(eval_);
+  double done = 0;
+  while (done < dt) {
+    const double h = dt - done;
+    Advance a = advance(s, controls_, h);
+    st.iterations += a.iterations;
+    st.converged = st.converged && a.converged;
+    st.residual = a.residual;
+    double taken = h;
+    if (opt.locate_breaks && ratio_of(a.eval) >= 1.0 && start_ratio < 1.0 && st.located_breaks < 4) {
+      // bracket the first failure in (0, h]: g = FV/Pf - 1, g(0) < 0 <= g(h)
+      double lo = 0, hi = h, glo = start_ratio - 1, ghi = ratio_of(a.eval) - 1;
+      int side = 0;
+      for (int it = 0; it < 8 && (hi - lo) > 1e-3 * dt; ++it) {
+        double f = (lo * ghi - hi * glo) / (ghi - glo);   // regula falsi (Illinois)
+        f = std::clamp(f, lo + 0.01 * (hi - lo), hi - 0.01 * (hi - lo));
+        Advance b = advance(s, controls_, f);
+        st.iterations += b.iterations;
+        st.converged = st.converged && b.converged;
+        const double g = ratio_of(b.eval) - 1;
+        if (g >= 0) {
+          hi = f; ghi = g; a = std::move(b);
+          if (side == 1) glo *= 0.5;
+          side = 1;
+        } else {
+          lo = f; glo = g;
+          if (side == -1) ghi *= 0.5;
+          side = -1;
+        }
+      }
+      taken = hi;
+      ++st.located_breaks;
+    }
+    // commit at the end of what was taken
+    const CommitStats cs =
+        ice_->commit(hull(), a.eval, a.state.eta, a.state.twist(), t0 + done + taken);
+    st.breaks += cs.breaks;
+    st.cleared += cs.cleared_nodes;
+    counters_.far_conflicts += static_cast<long>(cs.far_conflicts);
+    s = a.state;
+    forces_ = a.forces;
+    eval_ = std::move(a.eval);
+    if (cs.breaks > 0 || cs.cleared_nodes > 0) reevaluate(s);
+    start_ratio = ratio_of(eval_);
+    done += taken;
+    if (dt - done < 1e-9 * dt) break;
+  }
+  state_ = s;
+  ++counters_.steps;
+  counters_.iterations += st.iterations;
+  if (!st.converged) ++counters_.nonconverged_steps;
+  counters_.breaks += static_cast<long>(st.breaks);
+  counters_.located_breaks += st.located_breaks;
+  last_ = st;
+  check_finite(state_, forces_);
+}
+
+void ShipSimulation::check_finite(const KinematicState& s, const ForceBuffers& f) const {
+  auto fail = [&](const char* what) {
+    std::ostringstream m;
+    m << "numerical trouble at step " << counters_.steps << " (t = " << time() << " s): " << what
+      << " is not finite";
+    throw NumericalError(m.str());
+  };
+  if (!std::isfinite(s.eta.x) || !std::isfinite(s.eta.y) || !std::isfinite(s.eta.psi)) fail("the pose");
+  if (!s.nu.allFinite()) fail("the velocity");
+  if (!s.nu_dot.allFinite()) fail("the acceleration");
+  if (!f.ice_breaking.allFinite()) fail("the icebreaking force");
+  if (!f.ice_displacing.allFinite()) fail("the ice displacing force");
+  if (!f.propeller.allFinite()) fail("the propeller force");
+  if (!f.rudder.allFinite()) fail("the rudder force");
+  if (!f.crossflow.allFinite()) fail("the cross-flow force");
+  if (!f.coriolis.allFinite()) fail("the Coriolis force");
+}
+
+std::vector<BreakEvent> ShipSimulation::take_breaks() { return ice_->take_breaks(); }
+
+}  // namespace levelice
