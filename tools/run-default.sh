@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the packages (if missing), builds, and runs the default scene
 # (transit in level ice); writes out/transit/timeseries.csv and summary.json.
-# Extra arguments go to `levelice run`.
+# A rerun replaces the previous results (--force).  Extra arguments go to
+# `levelice run`.
 #   usage: bash tools/run-default.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,4 +13,4 @@ if [ ! -x build/bin/levelice ]; then
   echo "run-default: build/bin/levelice was not built" >&2
   exit 1
 fi
-exec ./build/bin/levelice run --out out/transit "$@"
+exec ./build/bin/levelice run --out out/transit --force "$@"
