@@ -81,8 +81,13 @@ StandaloneWorld::~StandaloneWorld() {
 void StandaloneWorld::step() { world_->stepSimulation(f(sim_->dt()), 0); }
 
 void StandaloneWorld::step_with_substeps(int calls, int substeps) {
+  // Bullet accumulates time in float: stepSimulation(n dt, n, dt) can run
+  // n - 1 substeps when float(n dt) < n float(dt) (e.g. n = 9, dt = 0.05),
+  // and the lost time never comes back because later calls are capped at n.
+  // Asking for (n + 1/2) dt makes the floor n on the first call and n + 1
+  // (capped to n, the excess dropped by Bullet) on every later one.
   for (int i = 0; i < calls; ++i)
-    world_->stepSimulation(f(sim_->dt() * substeps), substeps, f(sim_->dt()));
+    world_->stepSimulation(f(sim_->dt() * (substeps + 0.5)), substeps, f(sim_->dt()));
 }
 
 }  // namespace levelice

@@ -56,8 +56,9 @@ class StandaloneWorld {
 
   /// One stepper dt: world->stepSimulation(dt, 0) (a single Bullet step).
   void step();
-  /// n steps with `substeps` Bullet substeps per stepSimulation call:
-  /// stepSimulation(substeps dt, substeps, dt).
+  /// `calls` stepSimulation calls of exactly `substeps` Bullet substeps each
+  /// (time step (substeps + 1/2) dt, capped at substeps: see the .cpp for
+  /// why n dt alone can lose a substep in float).
   void step_with_substeps(int calls, int substeps);
 
   ShipSimulation& simulation() { return *sim_; }

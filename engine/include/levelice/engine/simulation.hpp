@@ -76,7 +76,11 @@ class ShipSimulation {
   const ShipModel& ship() const { return scenario_.ship; }
   const Hull& hull() const { return *scenario_.ship.hull; }
   const KinematicState& state() const { return state_; }
-  const ForceBuffers& forces() const { return forces_; }      ///< at state()
+  /// Forces of the step's last iterate: within the tolerance epsilon of
+  /// Eq. 35 of the forces at state() (state() is advanced with the
+  /// acceleration they give), exactly at state() after a commit that
+  /// changed the ice.
+  const ForceBuffers& forces() const { return forces_; }
   const ControlState& controls() const { return controls_; }  ///< of the last step
   const StepStats& last_step() const { return last_; }
   const RunCounters& counters() const { return counters_; }
