@@ -30,16 +30,6 @@ struct IoError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-LindqvistHull lindqvist_hull(const ShipModel& ship) {
-  LindqvistHull h;
-  h.length = ship.dims.lpp;
-  h.beam = ship.dims.beam;
-  h.draught = ship.dims.draught;
-  h.stem_angle = ship.dims.stem_angle;
-  h.entrance_angle = ship.dims.entrance_angle;
-  return h;
-}
-
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 // Writes through a temporary name and renames when complete, so that an

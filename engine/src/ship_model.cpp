@@ -135,4 +135,14 @@ void ShipModel::validate(const std::string& where) const {
   require(hull.has_value(), where, "hull.waterline", "is required");
 }
 
+LindqvistHull lindqvist_hull(const ShipModel& ship) {
+  LindqvistHull h;
+  h.length = ship.dims.lpp;
+  h.beam = ship.dims.beam;
+  h.draught = ship.dims.draught;
+  h.stem_angle = ship.dims.stem_angle;
+  h.entrance_angle = ship.dims.entrance_angle;
+  return h;
+}
+
 }  // namespace levelice

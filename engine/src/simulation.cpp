@@ -49,13 +49,8 @@ ShipSimulation::ShipSimulation(const Scenario& scenario) : scenario_(scenario) {
   ctx_.ice = &*ice_;
   ctx_.edge_point = point;
   ctx_.edge_normal = Vec2(std::cos(in.heading + sh.edge_angle), std::sin(in.heading + sh.edge_angle));
-  LindqvistHull lh;
-  lh.length = ship.dims.lpp;
-  lh.beam = ship.dims.beam;
-  lh.draught = ship.dims.draught;
-  lh.stem_angle = ship.dims.stem_angle;
-  lh.entrance_angle = ship.dims.entrance_angle;
-  ctx_.submersion_resistance = lindqvist(lh, scenario_.ice, scenario_.water, 0.0).submersion;
+  ctx_.submersion_resistance =
+      lindqvist(lindqvist_hull(ship), scenario_.ice, scenario_.water, 0.0).submersion;
 
   ice_->prepare(hull(), state_.eta, 2.0);
   controls_ = override_ ? *override_

@@ -8,6 +8,7 @@
 
 #include "levelice/ice/geometry.hpp"
 #include "levelice/ice/hull.hpp"
+#include "levelice/ice/lindqvist.hpp"
 
 #include <Eigen/Core>
 #include <optional>
@@ -91,5 +92,8 @@ struct ShipModel {
   std::optional<Hull> hull;   ///< waterline with slope angles (required to run)
   void validate(const std::string& where) const;
 };
+
+/// The hull quantities of Lindqvist's formula for this ship (L = Lpp).
+LindqvistHull lindqvist_hull(const ShipModel& ship);
 
 }  // namespace levelice
