@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace levelice {
 
@@ -108,7 +109,7 @@ SteadyStatistics SteadyAccumulator::result() const {
   r.ice_resistance_std = std::sqrt(std::max(0.0, sum_sq_ice_ / n - r.ice_resistance * r.ice_resistance));
   r.heading_change = psi1_ - psi0_;
   r.turning_diameter = std::numeric_limits<double>::quiet_NaN();
-  if (std::abs(r.heading_change) >= 0.5 * 3.14159265358979323846) {
+  if (std::abs(r.heading_change) >= 0.5 * std::numbers::pi) {
     // Kasa fit: x^2 + y^2 + D x + E y + F = 0 in least squares
     Eigen::Matrix3d A;
     A << sxx_, sxy_, sx_, sxy_, syy_, sy_, sx_, sy_, n;

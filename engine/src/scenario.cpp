@@ -7,13 +7,14 @@
 #include "levelice/error.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <string>
 
 namespace levelice {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 double to_deg(double rad) { return rad * 180.0 / kPi; }
 

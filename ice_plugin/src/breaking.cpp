@@ -252,11 +252,10 @@ std::size_t clear_crushed_ice(IceEdge& edge, const Hull& hull, const ContactSet&
   return moved;
 }
 
-CommitStats commit_step(IceEdge& edge, const IceModel& model, const Hull& hull,
+CommitStats commit_step(IceEdge& edge, const Hull& hull,
                         const ContactSet& contacts, const IceLoads& loads, const Pose2& pose,
                         const Twist2& nu, double time, std::vector<BreakEvent>* events,
                         const Vec2& ice_velocity_E) {
-  (void)model;
   CommitStats st;
   for (std::size_t k = 0; k < contacts.zones.size(); ++k) {
     const ZoneLoad& zl = loads.zones[k];

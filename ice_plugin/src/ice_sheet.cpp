@@ -1,6 +1,7 @@
 #include "levelice/ice/ice_sheet.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <utility>
 
 namespace levelice {
@@ -9,7 +10,7 @@ IceSheet IceSheet::straight(const IceModel& model, const Vec2& point_E, double t
                             double inclination, double half_width, double spacing) {
   // walking direction with the ice on its left: the track direction turned
   // by -90 deg, then inclined
-  const double a = track_heading - 0.5 * 3.14159265358979323846 + inclination;
+  const double a = track_heading - 0.5 * std::numbers::pi + inclination;
   const Vec2 d(std::cos(a), std::sin(a));
   return IceSheet(model, IceEdge(point_E - half_width * d, point_E + half_width * d, spacing));
 }
@@ -29,7 +30,7 @@ IceEvaluation IceSheet::evaluate(const Hull& hull, const Pose2& pose, const Twis
 
 CommitStats IceSheet::commit(const Hull& hull, const IceEvaluation& eval, const Pose2& pose,
                              const Twist2& nu, double time) {
-  return commit_step(edge_, model_, hull, eval.contacts, eval.loads, pose, nu, time, &breaks_,
+  return commit_step(edge_, hull, eval.contacts, eval.loads, pose, nu, time, &breaks_,
                      drift_E);
 }
 

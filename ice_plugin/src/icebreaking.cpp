@@ -61,18 +61,20 @@ ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pos
   edge.query_segments(box, sc.segments);
   out.candidates = sc.segments.size();
 
-  // nodes strictly inside the hull (segment starts and ends are candidates)
+  // candidate nodes: segment starts and ends, each tested once
   sc.inside.clear();
-  auto test = [&](IceEdge::NodeId id) {
-    if (id != IceEdge::kNone && hull.contains(pose.to_body(edge.position(id))))
-      sc.inside.push_back(id);
-  };
   for (IceEdge::NodeId id : sc.segments) {
-    test(id);
-    test(edge.next(id));
+    sc.inside.push_back(id);
+    if (edge.next(id) != IceEdge::kNone) sc.inside.push_back(edge.next(id));
   }
   std::sort(sc.inside.begin(), sc.inside.end());
   sc.inside.erase(std::unique(sc.inside.begin(), sc.inside.end()), sc.inside.end());
+  // keep those strictly inside the hull (sorted order is kept)
+  sc.inside.erase(std::remove_if(sc.inside.begin(), sc.inside.end(),
+                                 [&](IceEdge::NodeId id) {
+                                   return !hull.contains(pose.to_body(edge.position(id)));
+                                 }),
+                  sc.inside.end());
   auto is_inside = [&](IceEdge::NodeId id) {
     return id != IceEdge::kNone && std::binary_search(sc.inside.begin(), sc.inside.end(), id);
   };

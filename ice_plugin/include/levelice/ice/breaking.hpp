@@ -51,7 +51,7 @@ struct CommitStats {
 /// Commits one step: breaks every zone whose FV >= Pf (loads from
 /// evaluate_icebreaking at the same pose and velocity), then clears crushed
 /// ice.  Appends the breaks to `events` (if given).
-CommitStats commit_step(IceEdge& edge, const IceModel& model, const Hull& hull,
+CommitStats commit_step(IceEdge& edge, const Hull& hull,
                         const ContactSet& contacts, const IceLoads& loads, const Pose2& pose,
                         const Twist2& nu, double time, std::vector<BreakEvent>* events,
                         const Vec2& ice_velocity_E = Vec2::Zero());
