@@ -1,5 +1,11 @@
 # The `levelice` command and the benchmark programs: thin, they parse
-# arguments and call the layers.
+# arguments and call the layers.  tools/cli/ holds the subcommands as a
+# library, so the tests (and later tools) can call them in-process.
+file(GLOB LEVELICE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_library(levelice_cli STATIC ${LEVELICE_CLI_SOURCES})
+target_include_directories(levelice_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(levelice_cli PUBLIC levelice_scenes levelice_engine nlohmann_json::nlohmann_json
+  CLI11::CLI11 PRIVATE levelice_warnings)
+
 add_executable(levelice levelice.cpp)
-target_link_libraries(levelice PRIVATE levelice_scenes levelice_engine nlohmann_json::nlohmann_json
-  CLI11::CLI11 levelice_warnings)
+target_link_libraries(levelice PRIVATE levelice_cli levelice_warnings)

@@ -1,0 +1,26 @@
+// The subcommands of `levelice`.  Each add_* registers its CLI11 subcommand
+// (options bound to storage it owns) and the action to run when it was
+// chosen; levelice.cpp parses, dispatches and maps errors to exit codes.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace levelice::cli {
+
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> action;
+};
+using Commands = std::vector<Command>;
+
+void add_run_command(CLI::App& app, Commands& cmds);
+void add_lindqvist_command(CLI::App& app, Commands& cmds);
+
+/// Path of the default ship file (Tor Viking II).
+std::string default_ship_path();
+
+}  // namespace levelice::cli

@@ -1,0 +1,64 @@
+// What every `levelice` subcommand shares: the I/O error type, files written
+// under a temporary name and renamed when complete, output folders that are
+// never silently mixed, and the stop request set by SIGINT/SIGTERM.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace levelice::cli {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+/// An output file could not be written (exit code 3).
+struct IoError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Exit codes of the command (README "Exit codes").
+enum ExitCode : int { kOk = 0, kBadInput = 1, kNumerical = 2, kIo = 3, kInterrupted = 130 };
+
+/// NaN/inf are not JSON: written as null.
+json finite_or_null(double v);
+
+/// Writes through `<path>.partial` and renames to `path` on commit(), so an
+/// interrupted run never leaves a file that looks whole.  Without commit()
+/// the partial file is removed.
+class AtomicFile {
+ public:
+  explicit AtomicFile(fs::path path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  std::ofstream& stream() { return out_; }
+  void commit();
+
+ private:
+  fs::path path_, tmp_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+/// Writes `text` to `path` atomically.
+void write_file_atomic(const fs::path& path, const std::string& text);
+
+/// Creates `dir`; when it already holds any of `results`, refuses
+/// (InputError naming `option`) unless `force`, in which case they are removed.
+void prepare_output_dir(const fs::path& dir, const std::vector<std::string>& results, bool force,
+                        const std::string& option = "--out");
+
+/// Set by SIGINT/SIGTERM once install_stop_handlers() ran; long loops poll it
+/// and end cleanly, keeping what they finished.
+bool stop_requested();
+int stop_signal();
+void install_stop_handlers();
+void request_stop_for_testing();
+
+}  // namespace levelice::cli

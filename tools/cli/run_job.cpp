@@ -1,0 +1,131 @@
+#include "run_job.hpp"
+
+#include "levelice/engine/bullet_world.hpp"
+#include "levelice/ice/lindqvist.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <sstream>
+#include <unistd.h>
+
+namespace levelice::cli {
+
+namespace {
+
+json make_summary(const Scenario& sc, const ShipSimulation& sim, const SteadyStatistics& st,
+                  const LindqvistResult& lq, double wall, int rc, const std::string& stopped) {
+  const RunCounters& c = sim.counters();
+  json j;
+  j["scene"] = sc.name;
+  j["source"] = sc.source;
+  j["complete"] = rc == kOk;
+  if (rc != kOk) j["stopped"] = stopped;
+  j["ice_thickness_m"] = sc.ice.thickness;
+  j["steady_window_s"] = {st.window_start, st.window_end};
+  j["ice_resistance_N"] = finite_or_null(st.ice_resistance);
+  j["ice_resistance_std_N"] = finite_or_null(st.ice_resistance_std);
+  j["breaking_resistance_N"] = finite_or_null(st.breaking_resistance);
+  j["displacing_resistance_N"] = finite_or_null(st.displacing_resistance);
+  j["mean_surge_speed_mps"] = finite_or_null(st.surge_speed);
+  j["mean_surge_speed_kn"] = finite_or_null(st.surge_speed * 3600.0 / 1852.0);
+  j["mean_sway_speed_mps"] = finite_or_null(st.sway_speed);
+  j["mean_yaw_rate_radps"] = finite_or_null(st.yaw_rate);
+  j["mean_net_thrust_N"] = finite_or_null(st.net_thrust);
+  j["mean_total_surge_force_N"] = finite_or_null(st.total_surge_force);
+  j["mean_ice_sway_force_N"] = finite_or_null(st.ice_sway_force);
+  j["mean_ice_yaw_moment_Nm"] = finite_or_null(st.ice_yaw_moment);
+  j["turning_diameter_m"] = finite_or_null(st.turning_diameter);
+  j["heading_change_deg"] = st.heading_change * 180.0 / std::numbers::pi;
+  j["lindqvist_resistance_N"] = finite_or_null(lq.total);
+  j["lindqvist_breaking_N"] = finite_or_null(lq.breaking_with_speed);
+  j["lindqvist_submersion_N"] = finite_or_null(lq.submersion_with_speed);
+  j["final_speed_mps"] = sim.state().nu(0);
+  j["breaks"] = c.breaks;
+  j["steps"] = c.steps;
+  j["mean_iterations"] = c.steps ? static_cast<double>(c.iterations) / static_cast<double>(c.steps) : 0.0;
+  j["nonconverged_steps"] = c.nonconverged_steps;
+  j["located_breaks"] = c.located_breaks;
+  j["edge_conflicts"] = c.far_conflicts;
+  j["ice_nodes"] = sim.ice() ? sim.ice()->edge().node_count() : 0;
+  j["simulated_time_s"] = sim.time();
+  j["wall_time_s"] = wall;
+  j["real_time_factor"] = wall > 0 ? sim.time() / wall : 0.0;
+  return j;
+}
+
+}  // namespace
+
+RunOutcome run_scenario(const Scenario& sc, const RunRequest& req) {
+  const bool write = !req.dir.empty();
+  const auto wall0 = std::chrono::steady_clock::now();
+  StandaloneWorld world(sc);
+  ShipSimulation& sim = world.simulation();
+  std::unique_ptr<AtomicFile> csv;
+  std::unique_ptr<TimeSeriesWriter> writer;
+  if (write && req.write_timeseries) {
+    csv = std::make_unique<AtomicFile>(req.dir / "timeseries.csv");
+    writer = std::make_unique<TimeSeriesWriter>(csv->stream());
+    writer->header();
+    writer->row(sim);
+  }
+  SteadyAccumulator steady(sc.run.steady_from);
+  const long steps = std::lround(sc.run.duration / sc.stepper.dt);
+  const bool progress = req.progress && isatty(2);
+  RunOutcome out;
+  double last_print = 0;
+  try {
+    for (long k = 1; k <= steps; ++k) {
+      if (stop_requested()) {
+        out.exit_code = kInterrupted;
+        out.stopped = "interrupted by signal " + std::to_string(stop_signal()) + " at t = " +
+                      format_number(sim.time()) + " s";
+        break;
+      }
+      world.step();
+      if (writer && k % sc.run.record_every == 0) writer->row(sim);
+      steady.add(sim);
+      if (req.on_step) req.on_step(sim);
+      sim.take_breaks();
+      if (progress) {
+        const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+        if (w - last_print > 0.5) {
+          last_print = w;
+          std::fprintf(stderr, "\r%s: t = %.1f / %.1f s, u = %.2f m/s, %ld breaks  ", sc.name.c_str(),
+                       sim.time(), sc.run.duration, sim.state().nu(0), sim.counters().breaks);
+        }
+      }
+    }
+  } catch (const NumericalError& e) {
+    out.exit_code = kNumerical;
+    out.stopped = e.what();
+  }
+  if (progress) std::fprintf(stderr, "\r%*s\r", 70, "");
+  if (csv) csv->commit();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  out.steady = steady.result();
+  out.counters = sim.counters();
+  out.final_speed = sim.state().nu(0);
+  out.lindqvist = lindqvist(lindqvist_hull(sc.ship), sc.ice, sc.water,
+                            std::isfinite(out.steady.surge_speed) ? out.steady.surge_speed : 0.0);
+  out.summary = make_summary(sc, sim, out.steady, out.lindqvist, wall, out.exit_code, out.stopped);
+  if (write) write_file_atomic(req.dir / "summary.json", out.summary.dump(2) + "\n");
+  return out;
+}
+
+std::string run_report(const RunOutcome& r) {
+  const SteadyStatistics& st = r.steady;
+  std::ostringstream s;
+  s << "ice resistance " << std::lround(st.ice_resistance / 1e3) << " kN at "
+    << format_number(std::round(st.surge_speed * 1000) / 1000) << " m/s over [" << st.window_start << ", "
+    << st.window_end << "] s (Lindqvist " << std::lround(r.lindqvist.total / 1e3)
+    << " kN); icebreaking " << std::lround(st.breaking_resistance / 1e3)
+    << " kN (Lindqvist crushing + bending " << std::lround(r.lindqvist.breaking_with_speed / 1e3)
+    << " kN); " << r.counters.breaks << " breaks; " << r.counters.nonconverged_steps
+    << " non-converged steps";
+  return s.str();
+}
+
+}  // namespace levelice::cli
