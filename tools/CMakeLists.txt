@@ -2,10 +2,13 @@
 # arguments and call the layers.  tools/cli/ holds the subcommands as a
 # library, so the tests (and later tools) can call them in-process.
 file(GLOB LEVELICE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+# FFTW for the spectra: Debian ships pkg-config files, no CMake config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 add_library(levelice_cli STATIC ${LEVELICE_CLI_SOURCES})
 target_include_directories(levelice_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(levelice_cli PUBLIC levelice_scenes levelice_engine nlohmann_json::nlohmann_json
-  CLI11::CLI11 PRIVATE levelice_warnings)
+  CLI11::CLI11 PRIVATE PkgConfig::FFTW3 levelice_warnings)
 
 add_executable(levelice levelice.cpp)
 target_link_libraries(levelice PRIVATE levelice_cli levelice_warnings)

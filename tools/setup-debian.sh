@@ -10,6 +10,8 @@ packages=(
   build-essential cmake ninja-build pkg-config git python3
   # libraries of the build and the tests
   libbullet-dev libeigen3-dev catch2 libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
+  # spectra (FFT)
+  libfftw3-dev
   # off-screen rendering, videos and plots (later work)
   libosmesa6-dev libpng-dev ffmpeg gnuplot-nox
 )

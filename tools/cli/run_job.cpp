@@ -61,8 +61,13 @@ json make_summary(const Scenario& sc, const ShipSimulation& sim, const SteadySta
 RunOutcome run_scenario(const Scenario& sc, const RunRequest& req) {
   const bool write = !req.dir.empty();
   const auto wall0 = std::chrono::steady_clock::now();
-  StandaloneWorld world(sc);
-  ShipSimulation& sim = world.simulation();
+  std::unique_ptr<StandaloneWorld> world;
+  std::unique_ptr<ShipSimulation> bare;
+  if (req.bullet_world)
+    world = std::make_unique<StandaloneWorld>(sc);
+  else
+    bare = std::make_unique<ShipSimulation>(sc);
+  ShipSimulation& sim = world ? world->simulation() : *bare;
   std::unique_ptr<AtomicFile> csv;
   std::unique_ptr<TimeSeriesWriter> writer;
   if (write && req.write_timeseries) {
@@ -84,7 +89,10 @@ RunOutcome run_scenario(const Scenario& sc, const RunRequest& req) {
                       format_number(sim.time()) + " s";
         break;
       }
-      world.step();
+      if (world)
+        world->step();
+      else
+        sim.step();
       if (writer && k % sc.run.record_every == 0) writer->row(sim);
       steady.add(sim);
       if (req.on_step) req.on_step(sim);

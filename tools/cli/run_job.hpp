@@ -23,6 +23,11 @@ struct RunRequest {
   bool write_timeseries = true;
   /// A progress line on stderr (only where stderr is a terminal).
   bool progress = false;
+  /// Step the ship through a Bullet world (StandaloneWorld, as an API user
+  /// would) or call ShipSimulation::step() directly.  Same results (the
+  /// Bullet action only calls step()); runs on several threads use false,
+  /// because Bullet's stepSimulation profiler keeps global state.
+  bool bullet_world = true;
   /// Called after every step (e.g. to take video frames); must not change the simulation.
   std::function<void(const ShipSimulation&)> on_step;
 };

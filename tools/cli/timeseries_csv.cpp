@@ -1,0 +1,79 @@
+#include "timeseries_csv.hpp"
+
+#include "levelice/error.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <fstream>
+
+namespace levelice::cli {
+
+namespace {
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t p = line.find(',', start);
+    out.push_back(line.substr(start, p == std::string::npos ? std::string::npos : p - start));
+    if (p == std::string::npos) break;
+    start = p + 1;
+  }
+  return out;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& c : v) s += (s.empty() ? "" : ", ") + c;
+  return s;
+}
+}  // namespace
+
+const std::vector<double>& TimeSeriesTable::column(const std::string& name) const {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  if (it == columns.end())
+    throw InputError(file, name, "no such column; the file has: " + join(columns));
+  return data[static_cast<std::size_t>(it - columns.begin())];
+}
+
+TimeSeriesTable read_timeseries(const std::filesystem::path& file, const std::vector<std::string>& wanted) {
+  TimeSeriesTable t;
+  t.file = file.string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(t.file, "", "cannot open the time series (run `levelice run` first?)");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(t.file, "", "empty file, expected a header line");
+  const std::vector<std::string> header = split(line);
+  std::vector<std::size_t> pick;
+  if (wanted.empty()) {
+    for (std::size_t i = 0; i < header.size(); ++i) pick.push_back(i);
+  } else {
+    for (const auto& w : wanted) {
+      const auto it = std::find(header.begin(), header.end(), w);
+      if (it == header.end()) throw InputError(t.file, w, "no such column; the file has: " + join(header));
+      pick.push_back(static_cast<std::size_t>(it - header.begin()));
+    }
+  }
+  for (std::size_t i : pick) t.columns.push_back(header[i]);
+  t.data.assign(pick.size(), {});
+  long row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = split(line);
+    if (cells.size() != header.size())
+      throw InputError(t.file + ":" + std::to_string(row), "",
+                       "has " + std::to_string(cells.size()) + " cells, the header has " +
+                           std::to_string(header.size()));
+    for (std::size_t k = 0; k < pick.size(); ++k) {
+      const std::string& c = cells[pick[k]];
+      double v = 0;
+      const auto r = std::from_chars(c.data(), c.data() + c.size(), v);
+      if (r.ec != std::errc() || r.ptr != c.data() + c.size())
+        throw InputError(t.file + ":" + std::to_string(row), header[pick[k]], "'" + c + "' is not a number");
+      t.data[k].push_back(v);
+    }
+  }
+  return t;
+}
+
+}  // namespace levelice::cli
