@@ -131,6 +131,12 @@ void ShipModel::validate(const std::string& where) const {
   propulsion.validate(where);
   rudder.validate(where);
   water.validate(where);
+  require(std::isnan(ice_calibration.radius_cl) ||
+              (ice_calibration.radius_cl > 0 && ice_calibration.radius_cl <= 2),
+          where, "ice_calibration.radius_cl", "must be in (0, 2] (Cl of Eq. 1), or left out");
+  require(std::isnan(ice_calibration.radius_cv) ||
+              (ice_calibration.radius_cv > -1 && ice_calibration.radius_cv <= 0),
+          where, "ice_calibration.radius_cv", "must be in (-1, 0] s/m (Cv of Eq. 1), or left out");
   // A Hull is validated when made (Hull::make); here it must only exist.
   require(hull.has_value(), where, "hull.waterline", "is required");
 }

@@ -222,6 +222,8 @@ const std::vector<Field<ShipModel>>& ship_schema() {
     f.push_back(number("water_forces.x_fwd", &S::water, &WaterForceParams::x_fwd));
     f.push_back(number("water_forces.wetted_surface", &S::water, &WaterForceParams::wetted_surface));
     f.push_back(number("water_forces.waterline_length", &S::water, &WaterForceParams::waterline_length));
+    f.push_back(number("ice_calibration.radius_cl", &S::ice_calibration, &IceCalibration::radius_cl));
+    f.push_back(number("ice_calibration.radius_cv", &S::ice_calibration, &IceCalibration::radius_cv));
     f.push_back({"hull.waterline", read_waterline});
     return f;
   }();
@@ -500,9 +502,12 @@ void set_value(Scenario& s, const std::string& key, const std::string& text) {
     scene_field = find_field(scene_schema(), key);
   if (!ship_field && !scene_field) unknown_key("--set", key, scenario_keys(), "");
   try {
-    if (ship_field)
+    if (ship_field) {
       ship_field->read(s.ship, node, c);
-    else
+      // an explicit ship calibration on the command line applies to this run
+      if (key == "ship.ice_calibration.radius_cl") s.ice.radius_cl = s.ship.ice_calibration.radius_cl;
+      if (key == "ship.ice_calibration.radius_cv") s.ice.radius_cv = s.ship.ice_calibration.radius_cv;
+    } else
       scene_field->read(s, node, c);
   } catch (const InputError& e) {
     const bool type_error = e.message().find("got a string") != std::string::npos;
@@ -539,6 +544,11 @@ Scenario load_scenario(const std::string& path) {
   require(contains(seen, "ship"), path, "ship",
           "missing: a scene names its ship file, e.g. ship = \"ships/tor_viking_ii.toml\" "
           "(relative to the scene file)");
+  // the ship's calibrated ice-model constants, unless the scene sets its own
+  if (!contains(seen, "ice.radius_cl") && !std::isnan(s.ship.ice_calibration.radius_cl))
+    s.ice.radius_cl = s.ship.ice_calibration.radius_cl;
+  if (!contains(seen, "ice.radius_cv") && !std::isnan(s.ship.ice_calibration.radius_cv))
+    s.ice.radius_cv = s.ship.ice_calibration.radius_cv;
   validate_naming_file_keys([&] { s.validate(); }, scenario_keys());
   return s;
 }

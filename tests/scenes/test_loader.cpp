@@ -439,3 +439,32 @@ TEST_CASE("apply_override can replace the ship file, relative to the working dir
   CHECK(e.key() == "ship");
   CHECK_THAT(e.message(), Catch::Contains("/no/such/ship.toml"));
 }
+
+TEST_CASE("a ship's calibrated Cl, Cv apply unless the scene or --set says otherwise", "[scenes]") {
+  const TempDir dir;
+  const std::string wl = "[5, 0, 30], [0, 5, 90], [-5, 0, 90], [0, -5, 90], [5, 0, 30]";
+  const std::string ship = dir.write("cal.toml", "name = \"cal\"\n[ice_calibration]\nradius_cl = 0.31\n"
+                                                 "radius_cv = -0.07\n[hull]\nwaterline = [" + wl + "]\n");
+  const IceProperties defaults;
+  // the scene leaves Cl, Cv out: the ship's values
+  Scenario s = load_scenario(dir.write("a.toml", "ship = \"" + ship + "\"\n"));
+  CHECK(s.ice.radius_cl == 0.31);
+  CHECK(s.ice.radius_cv == -0.07);
+  // the scene sets Cl: its value for Cl, the ship's for Cv
+  s = load_scenario(dir.write("b.toml", "ship = \"" + ship + "\"\n[ice]\nradius_cl = 0.2\n"));
+  CHECK(s.ice.radius_cl == 0.2);
+  CHECK(s.ice.radius_cv == -0.07);
+  // --set of the ship's calibration applies to the run
+  apply_overrides(s, {"ship.ice_calibration.radius_cl=0.4"});
+  CHECK(s.ice.radius_cl == 0.4);
+  // a ship without a calibration: the ice properties' defaults
+  const std::string plain = dir.write("plain.toml", ship_with_waterline(wl));
+  s = load_scenario(dir.write("c.toml", "ship = \"" + plain + "\"\n"));
+  CHECK(s.ice.radius_cl == defaults.radius_cl);
+  CHECK(s.ice.radius_cv == defaults.radius_cv);
+  // out of range in the ship file: named there
+  dir.write("cal.toml", "[ice_calibration]\nradius_cv = 0.1\n[hull]\nwaterline = [" + wl + "]\n");
+  const InputError e = error_of([&] { load_scenario(dir.path / "a.toml"); });
+  CHECK(e.where() == ship);
+  CHECK(e.key() == "ice_calibration.radius_cv");
+}

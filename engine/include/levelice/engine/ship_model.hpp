@@ -11,6 +11,7 @@
 #include "levelice/ice/lindqvist.hpp"
 
 #include <Eigen/Core>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -82,8 +83,19 @@ struct MainDimensions {
 };
 
 /// Everything that is the ship.
+/// Constants of the ice model calibrated for this hull (the icebreaking
+/// radius of Eq. 1 depends on the bow's shape), by `levelice calibrate`
+/// (MODEL.md section 9, docs/VALIDATION.md).  NaN: not calibrated, the ice
+/// properties' defaults apply.  A scene's [ice] radius_cl / radius_cv, or
+/// `--set ice.radius_cl=...`, take precedence.  Keys: "ice_calibration.<name>".
+struct IceCalibration {
+  double radius_cl = std::numeric_limits<double>::quiet_NaN();  ///< Cl of Eq. 1, -
+  double radius_cv = std::numeric_limits<double>::quiet_NaN();  ///< Cv of Eq. 1, s/m
+};
+
 struct ShipModel {
   std::string name = "ship";
+  IceCalibration ice_calibration;
   MainDimensions dims;
   MassProperties mass;
   PropulsionParams propulsion;

@@ -1,0 +1,332 @@
+#!/usr/bin/env python3
+"""Regenerates docs/VALIDATION.md: the paper's Tor Viking II cases (Su, Riska &
+Moan 2010, Section 4; MODEL.md section 9) run with the `levelice` command, the
+numbers compared with the paper's and the trials', the convergence study of
+the node spacing and the time step, and the time-series and spectrum data of
+the transit and the turning run (docs/validation/*.csv).
+
+    python3 tools/validate.py [--jobs N] [--bin build/bin/levelice] [--out out/validation]
+
+Every number in the report comes from a summary.json or spectrum.json that
+this script had `levelice` write; the report names the command of each.
+Standard library only (python3 is on every machine the README targets).
+"""
+import argparse
+import concurrent.futures as cf
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# The paper's and the trials' numbers (MODEL.md section 9).
+PAPER_TRANSIT_N = 881e3
+TRIAL_TRANSIT_N = 825e3
+PAPER_TURN_SPEED_DROP = 1.6
+
+TOWED_2 = ["motion.towed_speed=2", "initial.u=2", "run.duration=100", "run.steady_from=25"]
+SPACINGS = [1.6, 0.8, 0.4, 0.2, 0.1, 0.05]
+STEPS = [0.01, 0.005, 0.0025]
+
+
+def cases():
+    c = {
+        "transit": ("scenes/transit.toml", []),
+        "turning": ("scenes/turning.toml", []),
+        "towed_5": ("scenes/towed.toml", []),
+        "towed_5_again": ("scenes/towed.toml", []),
+        "towed_2": ("scenes/towed.toml", TOWED_2),
+        "transit_half_spacing": ("scenes/transit.toml", ["ice_sheet.node_spacing=0.05"]),
+        "transit_half_dt": ("scenes/transit.toml", ["stepper.dt=0.0025"]),
+        "transit_no_autopilot": ("scenes/transit.toml", ["controls.autopilot=false"]),
+    }
+    for d in SPACINGS:
+        c["towed_spacing_%g" % d] = ("scenes/towed.toml", ["ice_sheet.node_spacing=%g" % d])
+    for dt in STEPS:
+        c["towed_dt_%g" % dt] = ("scenes/towed.toml", ["stepper.dt=%g" % dt])
+    return c
+
+
+def command(binary, scene, sets, out):
+    cmd = [binary, "run", scene, "--out", out, "--force"]
+    for s in sets:
+        cmd += ["--set", s]
+    return cmd
+
+
+def shown(cmd):
+    """The command as a user types it from the repository's root."""
+    parts = ["build/bin/levelice" if i == 0 else p for i, p in enumerate(cmd)]
+    return " ".join(parts)
+
+
+def run_case(binary, out_root, name, scene, sets):
+    out = os.path.join(out_root, name)
+    cmd = command(binary, scene, sets, out)
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    if p.returncode != 0:
+        raise RuntimeError("%s failed (exit %d): %s" % (shown(cmd), p.returncode, p.stderr.strip()))
+    with open(os.path.join(ROOT, out, "summary.json")) as f:
+        return name, json.load(f), cmd
+
+
+def spectrum(binary, out_dir):
+    cmd = [binary, "spectrum", out_dir]
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    if p.returncode != 0:
+        raise RuntimeError("%s failed: %s" % (" ".join(cmd), p.stderr.strip()))
+    return json.loads(p.stdout), cmd
+
+
+def decimate(src, dst, every_s, columns):
+    with open(src) as f, open(dst, "w", newline="") as g:
+        r = csv.reader(f)
+        header = next(r)
+        idx = [header.index(c) for c in columns]
+        w = csv.writer(g, lineterminator="\n")
+        w.writerow(columns)
+        next_t = 0.0
+        for row in r:
+            t = float(row[0])
+            if t + 1e-9 >= next_t:
+                w.writerow([row[i] for i in idx])
+                next_t += every_s
+
+
+def trim_spectrum(src, dst, fmax):
+    with open(src) as f, open(dst, "w") as g:
+        lines = f.read().splitlines()
+        g.write(lines[0] + "\n")
+        for line in lines[1:]:
+            if float(line.split(",")[0]) <= fmax:
+                g.write(line + "\n")
+
+
+def kn(x):
+    return "%.0f kN" % (x / 1e3)
+
+
+def pct(a, b):
+    return "%+.1f %%" % (100.0 * (a / b - 1.0))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--bin", default=os.path.join(ROOT, "build", "bin", "levelice"))
+    ap.add_argument("--out", default="out/validation")
+    ap.add_argument("--doc", default=os.path.join(ROOT, "docs", "VALIDATION.md"))
+    args = ap.parse_args()
+    if not os.access(args.bin, os.X_OK):
+        sys.exit("validate.py: %s not found; build first (bash tools/build.sh)" % args.bin)
+
+    todo = cases()
+    res, cmds = {}, {}
+    with cf.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as ex:
+        futs = [ex.submit(run_case, args.bin, args.out, n, s, st) for n, (s, st) in todo.items()]
+        for i, fu in enumerate(cf.as_completed(futs)):
+            name, summary, cmd = fu.result()
+            res[name], cmds[name] = summary, cmd
+            print("validate: %d / %d runs (%s)" % (i + 1, len(futs), name), file=sys.stderr)
+    spec, spec_cmd = {}, {}
+    for name in ("transit", "turning", "towed_5"):
+        spec[name], spec_cmd[name] = spectrum(args.bin, os.path.join(args.out, name))
+
+    # data files next to the report
+    data = os.path.join(os.path.dirname(args.doc), "validation")
+    os.makedirs(data, exist_ok=True)
+    cols = ["t[s]", "x[m]", "y[m]", "psi[rad]", "u[m/s]", "v[m/s]", "r[rad/s]",
+            "F1_ice[N]", "F2_ice[N]", "F6_ice[N m]", "F1_brk[N]", "F1_disp[N]", "F1_prop[N]", "rudder[rad]"]
+    for name in ("transit", "turning"):
+        decimate(os.path.join(ROOT, args.out, name, "timeseries.csv"),
+                 os.path.join(data, name + "_timeseries.csv"), 0.05, cols)
+        trim_spectrum(os.path.join(ROOT, args.out, name, "spectrum.csv"),
+                      os.path.join(data, name + "_spectrum.csv"), 10.0)
+    calib_src = os.path.join(ROOT, "out", "calibrate", "calibration.json")
+    calib = None
+    committed_calib = os.path.join(data, "calibration.json")
+    if os.path.exists(calib_src):
+        shutil.copyfile(calib_src, committed_calib)
+        for f in ("calibration.csv",):
+            shutil.copyfile(os.path.join(ROOT, "out", "calibrate", f), os.path.join(data, f))
+    if os.path.exists(committed_calib):
+        with open(committed_calib) as f:
+            calib = json.load(f)
+
+    tr, tu = res["transit"], res["turning"]
+    t5, t2 = res["towed_5"], res["towed_2"]
+    L = []
+    w = L.append
+    w("# Validation: Tor Viking II in level ice against the paper and the trials")
+    w("")
+    w("Generated by `python3 tools/validate.py` (runs every case below with `build/bin/levelice`;")
+    w("a few minutes on 2 cores). Do not edit by hand: rerun it. Means are over each run's steady")
+    w("window (`steady_window_s` of its summary.json). The paper is Su, Riska & Moan (2010); the")
+    w("trial numbers are the full-scale trials of Riska et al. (2001) it quotes; MODEL.md section 9")
+    w("lists the targets. Wall times are not reported here (docs/benchmarks/).")
+    w("")
+    w("## 1. Calibration of Cl and Cv (Eq. 1)")
+    w("")
+    if calib:
+        b = calib["best"]
+        w("Cf = 3.1 as in the paper. Cl and Cv were chosen as the paper chose Cf: towed runs in "
+          "%g m ice whose mean icebreaking force should equal Lindqvist's crushing + bending with its "
+          "speed factor, (Rc + Rb)(1 + 1.4 v/sqrt(g h)), at %s m/s; each (Cl, Cv, v) averaged over initial "
+          "edge inclinations %s deg (MODEL.md section 10.1: single runs jump between the bow-bending and "
+          "the side-crushing patterns); grid Cl %s, Cv %s s/m, refined %d time(s) by halving the steps."
+          % (calib["thickness_m"], ", ".join("%g" % v for v in calib["speeds_mps"]),
+             ", ".join("%g" % a for a in calib["edge_angles_deg"]),
+             "/".join("%g" % v for v in calib["grid"]["cl"][:1] + calib["grid"]["cl"][-1:]),
+             "/".join("%g" % v for v in calib["grid"]["cv"][:1] + calib["grid"]["cv"][-1:]),
+             calib["grid"]["refine_levels"]))
+        w("")
+        w("Command: `build/bin/levelice calibrate` (defaults; writes out/calibrate/, copied to "
+          "docs/validation/calibration.json and calibration.csv). %d runs." % calib["runs"])
+        w("")
+        w("| speed | Lindqvist (Rc+Rb)(1+1.4v/√gh) | ours, mean over inclinations | residual | spread over inclinations |")
+        w("|---|---|---|---|---|")
+        for i, v in enumerate(calib["speeds_mps"]):
+            w("| %g m/s | %s | %s | %+.1f %% | %.0f %% |" % (v, kn(calib["targets_N"][i]), kn(b["mean_force_N"][i]),
+                                                      100 * b["residual"][i], 100 * b["spread"][i]))
+        w("")
+        w("Result: **Cl = %g, Cv = %g s/m** (objective J = %.3g), written in scenes/ships/tor_viking_ii.toml "
+          "[ice_calibration]. Sensitivity, J at the neighbouring grid points:" % (b["Cl"], b["Cv_spm"], b["objective"]))
+        w("")
+        w("| Cl | Cv (s/m) | J | mean force at each speed |")
+        w("|---|---|---|---|")
+        for n in calib["neighbours"]:
+            j = n["objective"]
+            w("| %g | %g | %s | %s |" % (n["Cl"], n["Cv_spm"], "%.3g" % j if j is not None else "failed",
+                                        ", ".join(kn(x) for x in n["mean_force_N"])))
+        w("")
+        w("These values were tuned to Lindqvist, not to the trials: the transit below is an independent check.")
+    else:
+        w("No calibration output found (run `build/bin/levelice calibrate`, then this script).")
+    w("")
+    w("## 2. The paper's cases")
+    w("")
+    w("| case | paper | trials | ours | ours vs trials | ours vs paper | command |")
+    w("|---|---|---|---|---|---|---|")
+    w("| Transit, 0.6 m, mean surge ice force | %s | %s | %s | %s | %s | `%s` |"
+      % (kn(PAPER_TRANSIT_N), kn(TRIAL_TRANSIT_N), kn(tr["ice_resistance_N"]),
+         pct(tr["ice_resistance_N"], TRIAL_TRANSIT_N), pct(tr["ice_resistance_N"], PAPER_TRANSIT_N),
+         shown(cmds["transit"])))
+    drop = tr["mean_surge_speed_mps"] - tu["mean_surge_speed_mps"]
+    w("| Turning, 0.6 m, rudders 45° at 100 s: forward speed below the transit's | %.1f m/s | — | %.2f m/s "
+      "(%.2f vs %.2f m/s) | — | %+.2f m/s | `%s` |"
+      % (PAPER_TURN_SPEED_DROP, drop, tu["mean_surge_speed_mps"], tr["mean_surge_speed_mps"],
+         drop - PAPER_TURN_SPEED_DROP, shown(cmds["turning"])))
+    lq5 = t5["lindqvist_breaking_N"]
+    w("| Towed, 0.5 m, 5 m/s: icebreaking force vs Lindqvist crushing + bending (Fig. 6) | ≈ Lindqvist | — | "
+      "%s vs %s | — | %s | `%s` |" % (kn(t5["breaking_resistance_N"]), kn(lq5),
+                                       pct(t5["breaking_resistance_N"], lq5), shown(cmds["towed_5"])))
+    lq2 = t2["lindqvist_breaking_N"]
+    w("| Towed, 0.5 m, 2 m/s: as above | ≈ Lindqvist | — | %s vs %s | — | %s | `%s` |"
+      % (kn(t2["breaking_resistance_N"]), kn(lq2), pct(t2["breaking_resistance_N"], lq2), shown(cmds["towed_2"])))
+    w("")
+    ok = abs(tr["ice_resistance_N"] / TRIAL_TRANSIT_N - 1) <= 0.15
+    w("Transit target (issue 4): within ±15 %% of the trials' 825 kN: **%s** (%s)."
+      % ("met" if ok else "missed", pct(tr["ice_resistance_N"], TRIAL_TRANSIT_N)))
+    w("")
+    w("Transit details: mean speed %.2f m/s (%.1f kn); icebreaking %s + displacing (Eq. 14-15) %s; "
+      "Lindqvist's total at the mean speed %s; %d breaks; %.2f iterations per step; %d non-converged steps."
+      % (tr["mean_surge_speed_mps"], tr["mean_surge_speed_kn"], kn(tr["breaking_resistance_N"]),
+         kn(tr["displacing_resistance_N"]), kn(tr["lindqvist_resistance_N"]), tr["breaks"], tr["mean_iterations"],
+         tr["nonconverged_steps"]))
+    tna = res["transit_no_autopilot"]
+    w("Without the heading autopilot (MODEL.md section 10.4; `--set controls.autopilot=false`): %s at %.2f m/s "
+      "(%s vs trials), heading change over the window %.1f°." % (kn(tna["ice_resistance_N"]),
+                                                                 tna["mean_surge_speed_mps"],
+                                                                 pct(tna["ice_resistance_N"], TRIAL_TRANSIT_N),
+                                                                 tna["heading_change_deg"]))
+    w("")
+    w("Turning details: heading change over the window %.0f°; turning diameter %s; ice force %s "
+      "(standard deviation %s vs the transit's %s)."
+      % (tu["heading_change_deg"],
+         "%.0f m" % tu["turning_diameter_m"] if tu["turning_diameter_m"] is not None else
+         "not fitted (less than 90° of turn in the window)",
+         kn(tu["ice_resistance_N"]), kn(tu["ice_resistance_std_N"]), kn(tr["ice_resistance_std_N"])))
+    w("")
+    w("## 3. Steady-state force balance (transit)")
+    w("")
+    bal = abs(tr["mean_total_surge_force_N"]) / tr["mean_net_thrust_N"]
+    w("Mean total surge force %.0f N against a mean net thrust %s: %.3f %% (limit 2 %%): **%s**. "
+      "The recorder and the stepper agree: the ship neither accelerates nor decelerates on average."
+      % (tr["mean_total_surge_force_N"], kn(tr["mean_net_thrust_N"]), 100 * bal, "met" if bal <= 0.02 else "missed"))
+    w("")
+    w("## 4. Spectra of the surge ice force (Fig. 7, 21, 24)")
+    w("")
+    w("Welch's method, Hann windows of 50 s with 50 % overlap over the steady window "
+      "(`build/bin/levelice spectrum DIR`). Data: docs/validation/transit_spectrum.csv, turning_spectrum.csv "
+      "(f ≤ 10 Hz).")
+    w("")
+    w("| run | segments | peak frequency | variance | power below 1 Hz | fraction below 1 Hz |")
+    w("|---|---|---|---|---|---|")
+    for name in ("transit", "turning", "towed_5"):
+        s = spec[name]
+        w("| %s | %d | %.2f Hz | %.3g N² | %.3g N² | %.1f %% |" % (name, s["segments"], s["peak_frequency_Hz"],
+                                                                s["variance"], s["power_below_1Hz"],
+                                                                100 * s["fraction_below_1Hz"]))
+    w("")
+    more = spec["turning"]["power_below_1Hz"] > spec["transit"]["power_below_1Hz"]
+    w("Turning vs transit (issue 4: more energy below 1 Hz when turning): **%s** (%.3g vs %.3g N²)."
+      % ("met" if more else "missed", spec["turning"]["power_below_1Hz"], spec["transit"]["power_below_1Hz"]))
+    w("")
+    w("## 5. Convergence: node spacing Δ (Fig. 18) and time step δt")
+    w("")
+    w("Towed, 0.5 m, 5 m/s (`scenes/towed.toml`), mean icebreaking force over the steady window:")
+    w("")
+    w("| Δ (m) | icebreaking force | vs Δ = 0.05 m | breaks | command |")
+    w("|---|---|---|---|---|")
+    ref = res["towed_spacing_0.05"]["breaking_resistance_N"]
+    for d in SPACINGS:
+        r = res["towed_spacing_%g" % d]
+        w("| %g | %s | %s | %d | `%s` |" % (d, kn(r["breaking_resistance_N"]), pct(r["breaking_resistance_N"], ref),
+                                           r["breaks"], shown(cmds["towed_spacing_%g" % d])))
+    w("")
+    w("| δt (s) | icebreaking force | vs δt = 2.5 ms | mean iterations | command |")
+    w("|---|---|---|---|---|")
+    ref = res["towed_dt_0.0025"]["breaking_resistance_N"]
+    for dt in STEPS:
+        r = res["towed_dt_%g" % dt]
+        w("| %g | %s | %s | %.2f | `%s` |" % (dt, kn(r["breaking_resistance_N"]), pct(r["breaking_resistance_N"], ref),
+                                             r["mean_iterations"], shown(cmds["towed_dt_%g" % dt])))
+    w("")
+    w("Transit (0.6 m, the default scene): the defaults against half of each:")
+    w("")
+    w("| run | mean ice resistance | vs defaults | mean speed | command |")
+    w("|---|---|---|---|---|")
+    base = tr["ice_resistance_N"]
+    for name, label in (("transit", "defaults (Δ = 0.1 m, δt = 5 ms)"), ("transit_half_spacing", "Δ = 0.05 m"),
+                        ("transit_half_dt", "δt = 2.5 ms")):
+        r = res[name]
+        w("| %s | %s | %s | %.3f m/s | `%s` |" % (label, kn(r["ice_resistance_N"]), pct(r["ice_resistance_N"], base),
+                                                 r["mean_surge_speed_mps"], shown(cmds[name])))
+    w("")
+    worst = max(abs(res[n]["ice_resistance_N"] / base - 1) for n in ("transit_half_spacing", "transit_half_dt"))
+    w("Convergence target (issue 4: within 2 %% of the run at half Δ and half δt): **%s** (largest difference %.1f %%)."
+      % ("met" if worst <= 0.02 else "missed", 100 * worst))
+    w("")
+    w("## 6. Determinism")
+    w("")
+    same = open(os.path.join(ROOT, args.out, "towed_5", "timeseries.csv"), "rb").read() == \
+        open(os.path.join(ROOT, args.out, "towed_5_again", "timeseries.csv"), "rb").read()
+    w("Two runs of `scenes/towed.toml` wrote %s timeseries.csv files (the test suite checks the transit too: "
+      "tests/tools/test_cli.cpp)." % ("byte-identical" if same else "DIFFERENT"))
+    w("")
+    w("## 7. Time-series data (Fig. 19-20, 22-23)")
+    w("")
+    w("docs/validation/transit_timeseries.csv and turning_timeseries.csv: every 0.05 s of the full runs above, "
+      "columns %s." % ", ".join(cols))
+    w("")
+    with open(args.doc, "w") as f:
+        f.write("\n".join(L))
+    print("validate: wrote %s" % os.path.relpath(args.doc, ROOT))
+
+
+if __name__ == "__main__":
+    main()
