@@ -139,6 +139,20 @@ void ShipModel::validate(const std::string& where) const {
           where, "ice_calibration.radius_cv", "must be in (-1, 0] s/m (Cv of Eq. 1), or left out");
   // A Hull is validated when made (Hull::make); here it must only exist.
   require(hull.has_value(), where, "hull.waterline", "is required");
+  // consistency of the hull with the other sections
+  const double aft = hull->x_min(), fwd = hull->x_max();
+  require(rudder.x >= aft - 0.05 * dims.lpp && rudder.x <= fwd, where, "rudder.x",
+          "must lie on the hull: in [" + fmt(aft - 0.05 * dims.lpp) + ", " + fmt(fwd) +
+              "] m, at most 0.05 Lpp behind the waterline's aft end (x = " + fmt(aft) + " m) (got " +
+              fmt(rudder.x) + ")");
+  const double hull_beam = hull->max_beam();
+  require(std::abs(hull_beam - dims.beam) <= 0.05 * dims.beam, where, "dims.beam",
+          "must match the waterline's largest breadth (" + fmt(hull_beam) + " m) within 5 % (got " +
+          fmt(dims.beam) + ")");
+  require(water.x_aft >= aft - 0.1 * dims.lpp && water.x_fwd <= fwd + 0.1 * dims.lpp, where,
+          "water_forces.x_aft",
+          "the cross-flow range [x_aft, x_fwd] = [" + fmt(water.x_aft) + ", " + fmt(water.x_fwd) +
+              "] m must lie within the waterline's extent [" + fmt(aft) + ", " + fmt(fwd) + "] m (+-0.1 Lpp)");
 }
 
 LindqvistHull lindqvist_hull(const ShipModel& ship) {

@@ -46,9 +46,12 @@ struct TempDir {
   }
 };
 
-/// A ship file with the struct defaults and the given waterline rows.
+/// A ship file with the struct defaults, but the main dimensions, rudder
+/// position and cross-flow range of a 10 m x 10 m hull (the checks of the
+/// hull against the other sections), and the given waterline rows.
 std::string ship_with_waterline(const std::string& rows) {
-  return "name = \"test ship\"\n[hull]\nwaterline = [" + rows + "]\n";
+  return "name = \"test ship\"\n[dims]\nlpp = 10.0\nbeam = 10.0\n[rudder]\nx = -4.0\n"
+         "[water_forces]\nx_aft = -5.0\nx_fwd = 5.0\n[hull]\nwaterline = [" + rows + "]\n";
 }
 
 /// A scene on the shipped ship file with `body` appended.
@@ -443,8 +446,8 @@ TEST_CASE("apply_override can replace the ship file, relative to the working dir
 TEST_CASE("a ship's calibrated Cl, Cv apply unless the scene or --set says otherwise", "[scenes]") {
   const TempDir dir;
   const std::string wl = "[5, 0, 30], [0, 5, 90], [-5, 0, 90], [0, -5, 90], [5, 0, 30]";
-  const std::string ship = dir.write("cal.toml", "name = \"cal\"\n[ice_calibration]\nradius_cl = 0.31\n"
-                                                 "radius_cv = -0.07\n[hull]\nwaterline = [" + wl + "]\n");
+  const std::string ship = dir.write("cal.toml", ship_with_waterline(wl) +
+                                                 "[ice_calibration]\nradius_cl = 0.31\nradius_cv = -0.07\n");
   const IceProperties defaults;
   // the scene leaves Cl, Cv out: the ship's values
   Scenario s = load_scenario(dir.write("a.toml", "ship = \"" + ship + "\"\n"));
@@ -463,7 +466,7 @@ TEST_CASE("a ship's calibrated Cl, Cv apply unless the scene or --set says other
   CHECK(s.ice.radius_cl == defaults.radius_cl);
   CHECK(s.ice.radius_cv == defaults.radius_cv);
   // out of range in the ship file: named there
-  dir.write("cal.toml", "[ice_calibration]\nradius_cv = 0.1\n[hull]\nwaterline = [" + wl + "]\n");
+  dir.write("cal.toml", ship_with_waterline(wl) + "[ice_calibration]\nradius_cv = 0.1\n");
   const InputError e = error_of([&] { load_scenario(dir.path / "a.toml"); });
   CHECK(e.where() == ship);
   CHECK(e.key() == "ice_calibration.radius_cv");
