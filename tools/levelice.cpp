@@ -8,6 +8,7 @@
 #include "levelice/error.hpp"
 
 #include <iostream>
+#include <string>
 
 using namespace levelice;
 using namespace levelice::cli;
@@ -20,10 +21,32 @@ int main(int argc, char** argv) {
   add_lindqvist_command(app, cmds);
   add_spectrum_command(app, cmds);
   add_calibrate_command(app, cmds);
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const Command& c : cmds) {
+      names += (names.empty() ? "" : ", ") + c.app->get_name();
+      known = known || c.app->get_name() == argv[1];
+    }
+    if (!known) {
+      std::cerr << "levelice: unknown subcommand '" << argv[1] << "'; expected one of: " << names
+                << " (see 'levelice --help')\n";
+      return kBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kOk : kBadInput;
+    // one line, the tool's style: what is wrong and where to look
+    std::string sub;
+    for (const Command& c : cmds)
+      if (c.app->parsed()) sub = " " + c.app->get_name();
+    std::cerr << "levelice" << sub << ": " << e.what() << " (see 'levelice" << sub << " --help')\n";
+    return kBadInput;
   }
   install_stop_handlers();
   try {

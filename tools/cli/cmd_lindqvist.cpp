@@ -2,6 +2,7 @@
 #include "commands.hpp"
 #include "output.hpp"
 
+#include "levelice/engine/recorder.hpp"
 #include "levelice/error.hpp"
 #include "levelice/ice/lindqvist.hpp"
 #include "levelice/scenes/loader.hpp"
@@ -27,7 +28,7 @@ int lindqvist_command(const LindqvistArgs& a) {
   IceProperties ice;
   ice.thickness = a.thickness;
   ice.validate("--thickness");
-  require(std::isfinite(a.speed) && a.speed >= 0, "--speed", "", "must be >= 0 m/s");
+  require(std::isfinite(a.speed) && a.speed >= 0, "--speed", "", "must be >= 0 m/s (got " + format_number(a.speed) + ")");
   const WaterProperties water;
   const LindqvistHull h = lindqvist_hull(ship);
   const LindqvistResult r = lindqvist(h, ice, water, a.speed);

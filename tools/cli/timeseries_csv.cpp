@@ -39,7 +39,7 @@ TimeSeriesTable read_timeseries(const std::filesystem::path& file, const std::ve
   TimeSeriesTable t;
   t.file = file.string();
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(t.file, "", "cannot open the time series (run `levelice run` first?)");
+  if (!in) throw InputError(t.file, "", "cannot open the time series (is this the output folder of 'levelice run'?)");
   std::string line;
   if (!std::getline(in, line)) throw InputError(t.file, "", "empty file, expected a header line");
   const std::vector<std::string> header = split(line);

@@ -1,0 +1,98 @@
+#!/usr/bin/env python3
+"""Rewrites the exit-code and message columns of docs/BAD_INPUT.md from what
+build/bin/levelice does now, for the inputs listed in ROWS.  The test
+tests/tools/test_bad_input.cpp runs every row of the document and checks the
+exit code and the exact message, so run this only on purpose (after a message
+was improved), then read the diff.
+
+    python3 tools/bless-bad-inputs.py
+"""
+import os
+import subprocess
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+F = "tests/tools/bad_input/"
+
+# (kind, command after `levelice`)
+ROWS = [
+    ("scene file: TOML syntax error", "run " + F + "syntax_error.toml"),
+    ("ship file: TOML syntax error", "run " + F + "scene_ship_syntax_error.toml"),
+    ("scene file: unknown key (nearest key suggested)", "run " + F + "unknown_key.toml"),
+    ("scene file: unknown section", "run " + F + "unknown_section.toml"),
+    ("ship file: unknown key", "run " + F + "scene_ship_unknown_key.toml"),
+    ("scene file: missing key (no ship)", "run " + F + "no_ship.toml"),
+    ("ship file: missing hull waterline", "run " + F + "scene_ship_no_hull.toml"),
+    ("scene file: missing", "run " + F + "nowhere.toml"),
+    ("scene file: names a missing ship file", "run " + F + "missing_ship_file.toml"),
+    ("scene file: a directory instead of a file", "run " + F + "existing_out"),
+    ("scene file: wrong type (string for a number)", "run " + F + "wrong_type_string.toml"),
+    ("scene file: wrong type (integer for a boolean)", "run " + F + "wrong_type_bool.toml"),
+    ("ship file: wrong type (array for a number)", "run " + F + "scene_ship_wrong_type.toml"),
+    ("scene file: value not among those allowed", "run " + F + "bad_mode.toml"),
+    ("scene file: out of range (negative thickness)", "run " + F + "negative_thickness.toml"),
+    ("scene file: out of range (zero time step)", "run " + F + "zero_dt.toml"),
+    ("scene file: out of range (propulsion above 1)", "run " + F + "propulsion_range.toml"),
+    ("scene file: rudder angle beyond the ship's limit", "run " + F + "rudder_beyond_limit.toml"),
+    ("scene file: Cv of the wrong sign", "run " + F + "positive_cv.toml"),
+    ("scene file: inconsistent (steady window after the end)", "run " + F + "window_after_end.toml"),
+    ("ship file: out of range (negative draught)", "run " + F + "scene_ship_negative_draught.toml"),
+    ("ship file: inconsistent (rudder behind the hull)", "run " + F + "scene_ship_rudder_behind.toml"),
+    ("ship file: inconsistent (beam does not match the waterline)", "run " + F + "scene_ship_beam_mismatch.toml"),
+    ("hull table: waterline not closed", "run " + F + "scene_hull_not_closed.toml"),
+    ("hull table: waterline clockwise", "run " + F + "scene_hull_clockwise.toml"),
+    ("hull table: waterline crosses itself", "run " + F + "scene_hull_self_intersecting.toml"),
+    ("hull table: slope angle out of range", "run " + F + "scene_hull_slope_range.toml"),
+    ("hull table: row with two numbers", "run " + F + "scene_hull_short_row.toml"),
+    ("command line: unknown subcommand", "frobnicate"),
+    ("command line: unknown option", "run --bogus"),
+    ("command line: missing required option", "lindqvist --thickness 0.5"),
+    ("command line: option value of the wrong type", "lindqvist --thickness thick --speed 5"),
+    ("command line: option value out of range", "lindqvist --thickness 0.5 --speed -1"),
+    ("--set: unknown key (nearest key suggested)", "run --set ice.thicknes=0.8"),
+    ("--set: not key=value", "run --set ice.thickness"),
+    ("--set: wrong type", "run --set ice.thickness=thick"),
+    ("--set: out of range", "run --set stepper.max_iterations=0"),
+    ("--set: inconsistent with the scene", "run --set run.steady_from=400"),
+    ("output folder already holds results", "run scenes/towed.toml --out " + F + "existing_out"),
+    ("calibrate: one speed for two unknowns", "calibrate --speeds 5"),
+    ("calibrate: malformed range", "calibrate --cl 0.3:0.2:0.05"),
+    ("spectrum: run folder without a time series", "spectrum " + F + "existing_out"),
+]
+
+
+def run(args):
+    p = subprocess.run("build/bin/levelice " + args, shell=True, cwd=ROOT, capture_output=True, text=True)
+    return p.returncode, p.stderr.rstrip("\n")
+
+
+def md(s):
+    return s.replace("|", "\\|")
+
+
+def main():
+    lines = [
+        "# Bad input: what levelice says",
+        "",
+        "Every row is run by `tests/tools/test_bad_input.cpp` from the repository's root, with",
+        "`levelice` = `build/bin/levelice`; the test checks the exit code and that standard error is",
+        "exactly the message shown (one line). Fixture files are in `tests/tools/bad_input/`.",
+        "Exit codes (README): 0 success, 1 bad input, 2 numerical trouble, 3 an output could not be",
+        "written, 130 interrupted. Messages name the file (or option), the key and what is allowed;",
+        "nothing is written before the input is accepted.",
+        "Regenerate the last two columns on purpose with `python3 tools/bless-bad-inputs.py`.",
+        "",
+        "| # | kind | command | exit | message |",
+        "|---|---|---|---|---|",
+    ]
+    for i, (kind, args) in enumerate(ROWS, 1):
+        code, err = run(args)
+        if "\n" in err:
+            raise SystemExit("row %d (%s) printed more than one line:\n%s" % (i, args, err))
+        lines.append("| %d | %s | `levelice %s` | %d | `%s` |" % (i, kind, md(args), code, md(err)))
+    with open(os.path.join(ROOT, "docs", "BAD_INPUT.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("wrote docs/BAD_INPUT.md (%d rows)" % len(ROWS))
+
+
+if __name__ == "__main__":
+    main()
