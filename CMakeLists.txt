@@ -20,6 +20,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(LEVELICE_BUILD_TESTS "build the test suite" ON)
 option(LEVELICE_SANITIZE "build with AddressSanitizer and UBSan" OFF)
+option(LEVELICE_FUZZ "build the libFuzzer targets of tests/fuzz (clang; tools/fuzz.sh)" OFF)
 
 add_library(levelice_warnings INTERFACE)
 target_compile_options(levelice_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -27,6 +28,15 @@ target_compile_options(levelice_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsh
 if(LEVELICE_SANITIZE)
   target_compile_options(levelice_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(levelice_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(LEVELICE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LEVELICE_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # everything instrumented for coverage and checked by ASan + UBSan
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -44,6 +54,10 @@ add_subdirectory(ice_plugin)
 add_subdirectory(engine)
 add_subdirectory(scenes)
 add_subdirectory(tools)
+
+if(LEVELICE_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(LEVELICE_BUILD_TESTS)
   enable_testing()

@@ -22,3 +22,13 @@ levelice_test_program(test_tools tools levelice_cli)
 if(TARGET test_tools)
   add_dependencies(test_tools levelice)
 endif()
+
+# The fuzz targets' inputs replayed in the ordinary build (tests/fuzz/replay.cpp);
+# each target's entry point is renamed so both link into one program.
+add_executable(test_fuzz_replay fuzz/replay.cpp fuzz/fuzz_scene.cpp fuzz/fuzz_hull.cpp)
+set_source_files_properties(fuzz/fuzz_scene.cpp PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=fuzz_scene_one)
+set_source_files_properties(fuzz/fuzz_hull.cpp PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=fuzz_hull_one)
+target_link_libraries(test_fuzz_replay PRIVATE levelice_scenes levelice_ice levelice_bullet
+  Catch2::Catch2WithMain levelice_warnings)
+target_compile_definitions(test_fuzz_replay PRIVATE LEVELICE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+catch_discover_tests(test_fuzz_replay EXTRA_ARGS --warn NoTests TEST_PREFIX "fuzz/")

@@ -447,8 +447,7 @@ void validate_naming_file_keys(Validate&& validate, const std::vector<std::strin
 }
 
 /// Parses a file; a syntax error names the file, line and column.
-toml::table parse_document(const std::string& path) {
-  const std::string text = read_file(path, path, "");
+toml::table parse_text(const std::string& text, const std::string& path) {
   try {
     return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
@@ -458,9 +457,10 @@ toml::table parse_document(const std::string& path) {
   }
 }
 
-ShipModel load_ship_file(const fs::path& path) {
+toml::table parse_document(const std::string& path) { return parse_text(read_file(path, path, ""), path); }
+
+ShipModel ship_from_document(const toml::table& doc, const fs::path& path) {
   const std::string where = path.string();
-  const toml::table doc = parse_document(where);
   ShipModel ship;
   ship.name = path.stem().string();
   std::vector<std::string> seen;
@@ -470,6 +470,8 @@ ShipModel load_ship_file(const fs::path& path) {
   validate_naming_file_keys([&] { ship.validate(where); }, ship_keys());
   return ship;
 }
+
+ShipModel load_ship_file(const fs::path& path) { return ship_from_document(parse_document(path.string()), path); }
 
 /// A `--set` value: TOML value syntax, or else the text as a string
 /// (`as_string` tells which).
@@ -534,8 +536,8 @@ void validate_override(Scenario& s) {
 
 ShipModel load_ship(const std::string& path) { return load_ship_file(fs::path(path)); }
 
-Scenario load_scenario(const std::string& path) {
-  const toml::table doc = parse_document(path);
+namespace {
+Scenario scenario_from_document(const toml::table& doc, const std::string& path) {
   Scenario s;
   s.source = path;
   s.name = fs::path(path).stem().string();
@@ -551,6 +553,17 @@ Scenario load_scenario(const std::string& path) {
     s.ice.radius_cv = s.ship.ice_calibration.radius_cv;
   validate_naming_file_keys([&] { s.validate(); }, scenario_keys());
   return s;
+}
+}  // namespace
+
+Scenario load_scenario(const std::string& path) { return scenario_from_document(parse_document(path), path); }
+
+ShipModel load_ship_text(const std::string& text, const std::string& name) {
+  return ship_from_document(parse_text(text, name), fs::path(name));
+}
+
+Scenario load_scenario_text(const std::string& text, const std::string& name) {
+  return scenario_from_document(parse_text(text, name), name);
 }
 
 void apply_override(Scenario& scenario, const std::string& dotted_key, const std::string& value) {

@@ -11,9 +11,10 @@
 //
 // Robust objective (MODEL.md section 10.1: the mean force of one run jumps
 // between the bow-bending and the side-crushing patterns as Cl changes):
-// each (Cl, Cv, v) is run from several initial edge inclinations and the
-// mean over them is compared with the target:
-//   J(Cl, Cv) = sum over v of (Fmean(v) / Ftarget(v) - 1)^2.
+// each (Cl, Cv, v) is run from several initial edge inclinations and, if
+// asked (--thicknesses), several thicknesses, each against Lindqvist at its
+// own thickness, and the mean ratio is compared with 1:
+//   J(Cl, Cv) = sum over v of (mean of F / Ftarget at v  -  1)^2.
 // The grid minimum is refined by halving the steps around it (--refine).
 // Reported: the minimum, its residuals, the spread over the inclinations,
 // and J at the neighbouring grid points (the sensitivity).
@@ -47,7 +48,7 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct CalibrateArgs {
-  std::string scene, out, speeds = "2,5", cl = "0.15:0.40:0.05", cv = "-0.15:0:0.05", angles = "5,10,15";
+  std::string scene, out, speeds = "2,5", cl = "0.15:0.40:0.05", cv = "-0.15:0:0.05", angles = "5,10,15", thicknesses;
   std::vector<std::string> sets;
   double distance = 200, settle = 50;
   int refine = 1;
@@ -56,7 +57,8 @@ struct CalibrateArgs {
 };
 
 struct RunRecord {
-  double cl, cv, speed, angle_deg;
+  double cl, cv, speed, thickness, angle_deg;
+  double target = NAN;    // Lindqvist (Rc + Rb)(1 + 1.4 v / sqrt(g h)) at this thickness, N
   double breaking = NAN;  // mean -F1 of the icebreaking forces, N
   long breaks = 0, nonconverged = 0;
   int exit_code = 0;
@@ -85,6 +87,9 @@ int calibrate_command(const CalibrateArgs& a) {
   for (double v : cls) require(v > 0 && v <= 2, "--cl", a.cl, "Cl must be in (0, 2]");
   for (double v : cvs) require(v > -1 && v < 1, "--cv", a.cv, "Cv must be in (-1, 1) s/m");
   for (double v : angles) require(v >= 0 && v < 60, "--angles", a.angles, "inclinations must be in [0, 60) deg");
+  const std::vector<double> thicknesses =
+      a.thicknesses.empty() ? std::vector<double>{base.ice.thickness} : parse_values("--thicknesses", a.thicknesses);
+  for (double h : thicknesses) require(h > 0 && h <= 5, "--thicknesses", a.thicknesses, "thicknesses must be in (0, 5] m");
   require(a.distance > a.settle && a.settle >= 0, "--distance", format_number(a.distance),
           "must exceed --settle (" + format_number(a.settle) + " m)");
   require(a.refine >= 0 && a.refine <= 4, "--refine", std::to_string(a.refine), "must be in [0, 4]");
@@ -107,13 +112,19 @@ int calibrate_command(const CalibrateArgs& a) {
     std::vector<RunRecord> runs;
     for (const auto& [cl, cv] : pts)
       for (double v : speeds)
-        for (double ang : angles) runs.push_back({cl, cv, v, ang});
+        for (double h : thicknesses)
+          for (double ang : angles) {
+            IceProperties ice = base.ice;
+            ice.thickness = h;
+            runs.push_back({cl, cv, v, h, ang, lindqvist(lh, ice, base.water, v).breaking_with_speed});
+          }
     // validate every scenario before any runs
     std::vector<Scenario> scs;
     for (const RunRecord& r : runs) {
       Scenario sc = base;
       sc.ice.radius_cl = r.cl;
       sc.ice.radius_cv = r.cv;
+      sc.ice.thickness = r.thickness;
       sc.motion.mode = MotionSpec::Mode::towed;
       sc.motion.towed_speed = r.speed;
       sc.initial.u = r.speed;
@@ -144,19 +155,23 @@ int calibrate_command(const CalibrateArgs& a) {
       r.cl = pts[p].first;
       r.cv = pts[p].second;
       r.objective = 0;
+      // per speed: the mean over thicknesses and inclinations of F / Ftarget
+      const std::size_t per_speed = thicknesses.size() * angles.size();
       for (std::size_t s = 0; s < speeds.size(); ++s) {
-        double sum = 0, sq = 0;
-        for (std::size_t k = 0; k < angles.size(); ++k) {
-          const RunRecord& rr = runs[(p * speeds.size() + s) * angles.size() + k];
+        double sum = 0, sq = 0, force = 0;
+        for (std::size_t k = 0; k < per_speed; ++k) {
+          const RunRecord& rr = runs[(p * speeds.size() + s) * per_speed + k];
           if (rr.exit_code != kOk || !std::isfinite(rr.breaking)) r.complete = false;
-          sum += rr.breaking;
-          sq += rr.breaking * rr.breaking;
+          const double ratio = rr.breaking / rr.target;
+          sum += ratio;
+          sq += ratio * ratio;
+          force += rr.breaking;
         }
-        const double n = static_cast<double>(angles.size());
+        const double n = static_cast<double>(per_speed);
         const double mean = sum / n;
-        r.mean.push_back(mean);
+        r.mean.push_back(force / n);
         r.spread.push_back(std::sqrt(std::max(0.0, sq / n - mean * mean)) / std::abs(mean));
-        r.residual.push_back(mean / target[s] - 1);
+        r.residual.push_back(mean - 1);
         r.objective += r.residual.back() * r.residual.back();
       }
       if (!r.complete) r.objective = INFINITY;
@@ -185,7 +200,8 @@ int calibrate_command(const CalibrateArgs& a) {
     std::vector<std::pair<double, double>> pts;
     for (int i = -1; i <= 1; ++i)
       for (int j = -1; j <= 1; ++j) {
-        const double cl = b.cl + i * hs_cl, cv = b.cv + j * hs_cv;
+        const double cl = std::round((b.cl + i * hs_cl) * 1e12) / 1e12 + 0.0;
+        const double cv = std::round((b.cv + j * hs_cv) * 1e12) / 1e12 + 0.0;
         bool known = false;
         for (const auto& [k, p] : points)
           if (std::abs(k.first - cl) < 1e-9 && std::abs(k.second - cv) < 1e-9) known = true;
@@ -198,16 +214,17 @@ int calibrate_command(const CalibrateArgs& a) {
 
   // outputs: every run, every point, the result
   std::ostringstream runs_csv;
-  runs_csv << "Cl[-],Cv[s/m],speed[m/s],edge_angle[deg],breaking_force[N],target[N],breaks[-],"
+  runs_csv << "Cl[-],Cv[s/m],speed[m/s],thickness[m],edge_angle[deg],breaking_force[N],target[N],breaks[-],"
               "nonconverged_steps[-],exit_code[-]\n";
   std::vector<RunRecord> sorted = all_runs;
   std::sort(sorted.begin(), sorted.end(), [](const RunRecord& x, const RunRecord& y) {
-    return std::tie(x.cl, x.cv, x.speed, x.angle_deg) < std::tie(y.cl, y.cv, y.speed, y.angle_deg);
+    return std::tie(x.cl, x.cv, x.speed, x.thickness, x.angle_deg) <
+           std::tie(y.cl, y.cv, y.speed, y.thickness, y.angle_deg);
   });
   for (const RunRecord& r : sorted) {
-    const auto s = static_cast<std::size_t>(std::find(speeds.begin(), speeds.end(), r.speed) - speeds.begin());
     runs_csv << format_number(r.cl) << ',' << format_number(r.cv) << ',' << format_number(r.speed) << ','
-             << format_number(r.angle_deg) << ',' << format_number(r.breaking) << ',' << format_number(target[s])
+             << format_number(r.thickness) << ',' << format_number(r.angle_deg) << ',' << format_number(r.breaking)
+             << ',' << format_number(r.target)
              << ',' << r.breaks << ',' << r.nonconverged << ',' << r.exit_code << '\n';
   }
   std::ostringstream pts_csv;
@@ -229,11 +246,13 @@ int calibrate_command(const CalibrateArgs& a) {
   j["ship"] = base.ship.name;
   j["thickness_m"] = base.ice.thickness;
   j["method"] =
-      "towed runs; mean icebreaking force over the steady window, averaged over the initial edge "
-      "inclinations, against Lindqvist (Rc + Rb)(1 + 1.4 v / sqrt(g h)); J = sum of squared relative "
-      "residuals; grid, then refined by halving the steps around the minimum";
+      "towed runs; mean icebreaking force over the steady window over Lindqvist's (Rc + Rb)(1 + 1.4 v / "
+      "sqrt(g h)) at the run's thickness, averaged over the thicknesses and initial edge inclinations; "
+      "residual = that mean - 1 per speed; J = sum of squared residuals; grid, then refined by halving "
+      "the steps around the minimum";
   j["speeds_mps"] = speeds;
   j["edge_angles_deg"] = angles;
+  j["thicknesses_m"] = thicknesses;
   j["run_distance_m"] = a.distance;
   j["settle_distance_m"] = a.settle;
   j["targets_N"] = target;
@@ -260,7 +279,8 @@ int calibrate_command(const CalibrateArgs& a) {
             << " s/m, J = " << std::setprecision(3) << best.objective << "\n";
   for (std::size_t s = 0; s < speeds.size(); ++s)
     std::cout << "  v = " << format_number(speeds[s]) << " m/s: icebreaking " << std::lround(best.mean[s] / 1e3)
-              << " kN vs Lindqvist " << std::lround(target[s] / 1e3) << " kN (residual "
+              << " kN" << (thicknesses.size() > 1 ? " (mean over the thicknesses)" : "") << " vs Lindqvist "
+              << std::lround(target[s] / 1e3) << " kN at " << format_number(base.ice.thickness) << " m (residual "
               << std::showpos << std::setprecision(3) << 100 * best.residual[s] << std::noshowpos
               << " %, spread over inclinations " << std::lround(100 * best.spread[s]) << " %)\n";
   std::cout << "  wrote " << (dir / "calibration.json").string() << "\n";
@@ -280,6 +300,8 @@ void add_calibrate_command(CLI::App& app, Commands& cmds) {
   c->add_option("--cl", a->cl, "Cl values: FROM:TO:STEP or list (default 0.15:0.40:0.05)");
   c->add_option("--cv", a->cv, "Cv values, s/m: FROM:TO:STEP or list (default -0.15:0:0.05)");
   c->add_option("--angles", a->angles, "initial edge inclinations averaged over, deg (default 5,10,15)");
+  c->add_option("--thicknesses", a->thicknesses,
+                "ice thicknesses averaged over, m (default: the scene's); each run against Lindqvist at its own");
   c->add_option("--distance", a->distance, "ice travelled per run, m (default 200)");
   c->add_option("--settle", a->settle, "distance before the steady window, m (default 50)");
   c->add_option("--refine", a->refine, "halvings of the grid steps around the minimum (default 1)");

@@ -62,6 +62,12 @@ ShipModel load_ship(const std::string& path);
 /// Throws InputError as load_ship, naming the file where the error is.
 Scenario load_scenario(const std::string& path);
 
+/// As load_ship and load_scenario, from a document in memory; `name`
+/// stands for the file in messages, and a scene's relative ship path is
+/// resolved against name's folder.  (Fuzzers and API users.)
+ShipModel load_ship_text(const std::string& text, const std::string& name);
+Scenario load_scenario_text(const std::string& text, const std::string& name);
+
 /// Sets one value as the command line's `--set ice.thickness=0.8` does:
 /// `dotted_key` is a scene key (see scenario_keys()), or "ship." followed by
 /// a ship-file key (e.g. "ship.rudder.area"); `value` is TOML value syntax
