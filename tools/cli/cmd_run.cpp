@@ -26,6 +26,7 @@ int run_command(const RunArgs& a) {
   req.progress = true;
   const RunOutcome r = run_scenario(sc, req);
   std::cout << run_report(r) << "; wrote " << (dir / "summary.json").string() << "\n";
+  if (const std::string w = nonconverged_warning(r); !w.empty()) std::cerr << "levelice: " << w << "\n";
   if (r.exit_code != kOk) std::cerr << "levelice: " << r.stopped << "\n";
   return r.exit_code;
 }

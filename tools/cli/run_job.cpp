@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <numbers>
@@ -16,7 +17,7 @@ namespace levelice::cli {
 namespace {
 
 json make_summary(const Scenario& sc, const ShipSimulation& sim, const SteadyStatistics& st,
-                  const LindqvistResult& lq, double wall, int rc, const std::string& stopped) {
+                  const LindqvistResult& lq, double wall, int rc, const std::string& stopped, double last_max_u) {
   const RunCounters& c = sim.counters();
   json j;
   j["scene"] = sc.name;
@@ -43,10 +44,17 @@ json make_summary(const Scenario& sc, const ShipSimulation& sim, const SteadySta
   j["lindqvist_breaking_N"] = finite_or_null(lq.breaking_with_speed);
   j["lindqvist_submersion_N"] = finite_or_null(lq.submersion_with_speed);
   j["final_speed_mps"] = sim.state().nu(0);
+  // the ship could not make way: |u| below 0.1 m/s over the last 10 s (or the whole run if shorter)
+  j["max_speed_last_10s_mps"] = last_max_u;
+  j["stalled"] = sc.motion.mode == MotionSpec::Mode::free && last_max_u < kStalledSpeed;
   j["breaks"] = c.breaks;
   j["steps"] = c.steps;
   j["mean_iterations"] = c.steps ? static_cast<double>(c.iterations) / static_cast<double>(c.steps) : 0.0;
   j["nonconverged_steps"] = c.nonconverged_steps;
+  const double frac = c.steps ? static_cast<double>(c.nonconverged_steps) / static_cast<double>(c.steps) : 0.0;
+  j["nonconverged_fraction"] = frac;
+  // more than kNonconvergedLimit of the steps did not converge: flagged
+  j["nonconverged_flag"] = frac > kNonconvergedLimit;
   j["located_breaks"] = c.located_breaks;
   j["edge_conflicts"] = c.far_conflicts;
   j["ice_nodes"] = sim.ice() ? sim.ice()->edge().node_count() : 0;
@@ -81,6 +89,8 @@ RunOutcome run_scenario(const Scenario& sc, const RunRequest& req) {
   const bool progress = req.progress && isatty(2);
   RunOutcome out;
   double last_print = 0;
+  double last_max_u = 0;
+  const double last_from = sc.run.duration - 10.0;
   try {
     for (long k = 1; k <= steps; ++k) {
       if (stop_requested()) {
@@ -95,6 +105,7 @@ RunOutcome run_scenario(const Scenario& sc, const RunRequest& req) {
         sim.step();
       if (writer && k % sc.run.record_every == 0) writer->row(sim);
       steady.add(sim);
+      if (sim.time() >= last_from) last_max_u = std::max(last_max_u, std::abs(sim.state().nu(0)));
       if (req.on_step) req.on_step(sim);
       sim.take_breaks();
       if (progress) {
@@ -118,9 +129,20 @@ RunOutcome run_scenario(const Scenario& sc, const RunRequest& req) {
   out.final_speed = sim.state().nu(0);
   out.lindqvist = lindqvist(lindqvist_hull(sc.ship), sc.ice, sc.water,
                             std::isfinite(out.steady.surge_speed) ? out.steady.surge_speed : 0.0);
-  out.summary = make_summary(sc, sim, out.steady, out.lindqvist, wall, out.exit_code, out.stopped);
+  out.summary = make_summary(sc, sim, out.steady, out.lindqvist, wall, out.exit_code, out.stopped,
+                             last_max_u);
   if (write) write_file_atomic(req.dir / "summary.json", out.summary.dump(2) + "\n");
   return out;
+}
+
+std::string nonconverged_warning(const RunOutcome& r) {
+  const RunCounters& c = r.counters;
+  const double frac = c.steps ? static_cast<double>(c.nonconverged_steps) / static_cast<double>(c.steps) : 0.0;
+  if (frac <= kNonconvergedLimit) return {};
+  return "warning: " + std::to_string(c.nonconverged_steps) + " of " + std::to_string(c.steps) +
+         " steps (" + format_number(std::round(frac * 1000) / 10) + " %) did not converge within " +
+         "stepper.max_iterations; more than " + format_number(100 * kNonconvergedLimit) +
+         " %: treat the results with care (summary.json: nonconverged_flag)";
 }
 
 std::string run_report(const RunOutcome& r) {
@@ -133,6 +155,7 @@ std::string run_report(const RunOutcome& r) {
     << " kN (Lindqvist crushing + bending " << std::lround(r.lindqvist.breaking_with_speed / 1e3)
     << " kN); " << r.counters.breaks << " breaks; " << r.counters.nonconverged_steps
     << " non-converged steps";
+  if (r.summary.value("stalled", false)) s << "; STALLED in the ice (|u| < 0.1 m/s over the last 10 s)";
   return s.str();
 }
 

@@ -46,6 +46,17 @@ struct RunOutcome {
 /// IoError when an output cannot be written.
 RunOutcome run_scenario(const Scenario& sc, const RunRequest& req);
 
+/// A run with more than this fraction of non-converged steps is flagged
+/// (summary.json "nonconverged_flag", a warning on stderr).
+inline constexpr double kNonconvergedLimit = 0.01;
+
+/// A free ship whose |u| stays below this over the last 10 s has stalled in
+/// the ice (summary.json "stalled"), m/s.
+inline constexpr double kStalledSpeed = 0.1;
+
+/// The warning for a flagged run, or "" when it is not flagged.
+std::string nonconverged_warning(const RunOutcome& r);
+
 /// The one-line report printed by `levelice run`.
 std::string run_report(const RunOutcome& r);
 
