@@ -30,12 +30,10 @@ if(LEVELICE_SANITIZE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-# CMake's own FindBullet (module mode): Debian's BulletConfig.cmake has broken
-# relative paths (PLATFORM.md).  Debian's default build is single precision.
-find_package(Bullet MODULE REQUIRED)
-add_library(levelice_bullet INTERFACE)
-target_include_directories(levelice_bullet SYSTEM INTERFACE ${BULLET_INCLUDE_DIRS})
-target_link_libraries(levelice_bullet INTERFACE ${BULLET_LIBRARIES})
+# Bullet through CMake's own FindBullet (Debian's BulletConfig.cmake is
+# broken, PLATFORM.md): the levelice_bullet target and levelice/config.hpp,
+# which records the precision (LEVELICE_BULLET_DOUBLE, default OFF: float).
+include(cmake/LeveliceBullet.cmake)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -44,6 +42,7 @@ add_subdirectory(ice_plugin)
 add_subdirectory(engine)
 add_subdirectory(scenes)
 add_subdirectory(tools)
+include(cmake/LeveliceInstall.cmake)   # cmake --install: headers, libraries, package, command, scenes
 
 if(LEVELICE_BUILD_TESTS)
   enable_testing()

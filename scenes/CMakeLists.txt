@@ -5,5 +5,5 @@ add_library(levelice_scenes STATIC ${LEVELICE_SCENES_SOURCES})
 add_library(levelice::scenes ALIAS levelice_scenes)
 target_include_directories(levelice_scenes PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_compile_definitions(levelice_scenes PUBLIC LEVELICE_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(levelice_scenes PUBLIC $<BUILD_INTERFACE:LEVELICE_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}">)
 target_link_libraries(levelice_scenes PUBLIC levelice_engine PRIVATE tomlplusplus::tomlplusplus levelice_warnings)

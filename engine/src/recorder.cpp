@@ -28,7 +28,7 @@ std::vector<std::string> TimeSeriesWriter::columns() {
           "F1_tot[N]", "F2_tot[N]", "F6_tot[N m]", "F1_ittc[N]",
           "rudder[rad]", "propulsion[-]", "rudder_flow[m/s]",
           "iterations[-]", "converged[-]", "breaks[-]", "contact_nodes[-]", "zones[-]",
-          "contact_area[m2]"};
+          "contact_area[m2]", "F1_ext[N]", "F2_ext[N]", "F6_ext[N m]"};
 }
 
 void TimeSeriesWriter::header() {
@@ -56,7 +56,8 @@ void TimeSeriesWriter::row(const ShipSimulation& sim) {
                          sim.last_step().converged ? 1.0 : 0.0,
                          static_cast<double>(sim.last_step().breaks),
                          static_cast<double>(e.contacts.nodes_in_contact()),
-                         static_cast<double>(e.contacts.zones.size()), e.loads.area};
+                         static_cast<double>(e.contacts.zones.size()), e.loads.area,
+                         f.external(0), f.external(1), f.external(2)};
   line_.clear();
   for (std::size_t i = 0; i < std::size(vals); ++i) {
     if (i) line_ += ',';

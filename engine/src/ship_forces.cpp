@@ -33,7 +33,9 @@ ForceBuffers assemble_forces(const ForceContext& ctx, const KinematicState& s,
   f.crossflow = crossflow_forces(ship.water, *ctx.water, nu);
   f.ittc_surge = ittc_surge_friction(ship.water, *ctx.water, nu.u);
   if (ctx.coriolis) f.coriolis = coriolis_forces(ship.mass, nu);
-  f.total = f.ice_breaking + f.ice_displacing + f.propeller + f.rudder + f.crossflow + f.coriolis;
+  f.external = ctx.external;
+  f.total = f.ice_breaking + f.ice_displacing + f.propeller + f.rudder + f.crossflow + f.coriolis +
+            f.external;
   return f;
 }
 

@@ -1,7 +1,7 @@
-// The Bullet adapters (engine/bullet_world.hpp): the action advances the
-// ship by one Newmark step per Bullet substep, however the world is stepped;
-// the kinematic body mirrors the state; a substep different from dt is
-// refused.
+// The standalone world (engine/bullet_world.hpp): the action advances the
+// ship by one Newmark step per Bullet substep of dt, however the world is
+// stepped; the kinematic body mirrors the state.  Substeps other than dt and
+// the attached API: test_attached_ship.cpp.
 #include "levelice/engine/bullet_world.hpp"
 
 #include "../support/test_scenarios.hpp"
@@ -11,7 +11,6 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
-#include <stdexcept>
 #include <string>
 
 using namespace levelice;
@@ -142,46 +141,6 @@ TEST_CASE("The kinematic ship body mirrors the simulation state", "[bullet]") {
   INFO("turned " << turned << " rad in " << w.simulation().time() << " s");
   CHECK(turned > 0.5);
   CHECK(w.simulation().state().nu(2) > 0);
-}
-
-TEST_CASE("IceShipAction refuses a Bullet substep different from dt", "[bullet]") {
-  const Scenario sc = open_water_scenario(1.0, 0.05);
-  StandaloneWorld w(sc);
-  // a variable step of 2 dt (maxSubSteps = 0)
-  CHECK_THROWS_AS(w.world().stepSimulation(btScalar(0.1), 0), std::invalid_argument);
-  // fixed substeps of 0.01 s, not the stepper's 0.05 s
-  CHECK_THROWS_AS(w.world().stepSimulation(btScalar(0.05), 5, btScalar(0.01)), std::invalid_argument);
-  try {
-    w.world().stepSimulation(btScalar(0.1), 1, btScalar(0.1));
-    FAIL("no exception");
-  } catch (const std::invalid_argument& e) {
-    const std::string m = e.what();
-    CHECK_THAT(m, Catch::Matchers::Contains("must equal the stepper's dt"));
-    CHECK_THAT(m, Catch::Matchers::Contains("0.05"));
-  }
-  // nothing was stepped
-  CHECK(w.action().substeps() == 0);
-  CHECK(w.simulation().counters().steps == 0);
-  CHECK(w.simulation().state().nu == Vec3::Zero());
-  // a bare action in a user's own world refuses the same way
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher(&config);
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
-  ShipSimulation sim(sc);
-  btSphereShape sphere(btScalar(10));
-  btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, &sphere);
-  btRigidBody body(info);
-  IceShipAction action(sim, body);
-  world.addAction(&action);
-  CHECK_THROWS_AS(world.stepSimulation(btScalar(1.0 / 60.0), 1, btScalar(1.0 / 60.0)), std::invalid_argument);
-  CHECK(sim.counters().steps == 0);
-  // and accepts the stepper's dt
-  world.stepSimulation(btScalar(0.15), 3, btScalar(0.05));
-  CHECK(action.substeps() == 3);
-  CHECK(sim.counters().steps == 3);
-  world.removeAction(&action);
 }
 
 TEST_CASE("make_hull_shape spans the waterline from the keel to the freeboard", "[bullet]") {

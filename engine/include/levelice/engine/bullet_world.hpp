@@ -1,83 +1,49 @@
-// Bullet adapters (the only place in engine/ with Bullet types, STYLE.md 8).
-//
-// The ship is one btRigidBody.  It is kinematic (CF_KINEMATIC_OBJECT): our
-// Newmark stepper moves it with the exact 3-DOF mass matrix M + A (Bullet has
-// scalar mass and diagonal inertia only, PLATFORM.md), and Bullet keeps its
-// broadphase entry, its contacts with the world's other bodies and its
-// transform.  Its world transform, motion state and velocities mirror the
-// simulation state after every step (z = 0, no roll or pitch in 3 DOF).
-//
-// IceShipAction is a btActionInterface (as btRaycastVehicle is): added to a
-// btDiscreteDynamicsWorld it advances the ship by one Newmark step on every
-// Bullet substep, after that substep's integration.  It takes neither of the
-// world's tick callbacks, which stay the user's.  The Bullet substep must
-// equal the stepper's dt (checked to float precision); the stepper uses its
-// own double dt, not Bullet's float one.
+// The standalone world: levelice's own btDiscreteDynamicsWorld holding only
+// the ship, stepped one stepper dt at a time (`levelice run`, the sweeps,
+// the renderer).  It attaches the ship with the public API
+// (attached_ship.hpp), so the standalone and the attached ways of running go
+// through one code path and give the same numbers (DESIGN.md).
 #pragma once
 
-#include "levelice/engine/simulation.hpp"
-
-#include <BulletDynamics/Dynamics/btActionInterface.h>
-#include <btBulletDynamicsCommon.h>
+#include "levelice/engine/attached_ship.hpp"
 
 #include <memory>
 
 namespace levelice {
 
-/// Mirrors a simulation state into a Bullet body (double -> btScalar).
-void write_body_state(const ShipSimulation& sim, btRigidBody& body);
-
-/// A convex hull shape of the waterline extruded from the draught to
-/// `freeboard` above the waterline (m), in the body frame (z up).
-std::unique_ptr<btConvexHullShape> make_hull_shape(const Hull& hull, double draught,
-                                                   double freeboard);
-
-class IceShipAction : public btActionInterface {
- public:
-  IceShipAction(ShipSimulation& sim, btRigidBody& body);
-  void updateAction(btCollisionWorld* world, btScalar dt) override;
-  void debugDraw(btIDebugDraw*) override {}
-  long substeps() const { return substeps_; }
-
- private:
-  ShipSimulation& sim_;
-  btRigidBody& body_;
-  long substeps_ = 0;
-};
-
-/// The standalone world: a btDiscreteDynamicsWorld holding the kinematic
-/// ship body, stepped one stepper dt per step().
 class StandaloneWorld {
  public:
+  /// The ship starts at the scenario's initial pose.  Throws InputError.
   explicit StandaloneWorld(const Scenario& scenario);
   ~StandaloneWorld();
   StandaloneWorld(const StandaloneWorld&) = delete;
   StandaloneWorld& operator=(const StandaloneWorld&) = delete;
 
   /// One stepper dt: world->stepSimulation(dt, 0) (a single Bullet step).
+  /// Throws NumericalError if the ship's step met numerical trouble.
   void step();
   /// `calls` stepSimulation calls of exactly `substeps` Bullet substeps each
   /// (time step (substeps + 1/2) dt, capped at substeps: see the .cpp for
-  /// why n dt alone can lose a substep in float).
+  /// why n dt alone can lose a substep in float).  Throws NumericalError.
   void step_with_substeps(int calls, int substeps);
 
-  ShipSimulation& simulation() { return *sim_; }
-  const ShipSimulation& simulation() const { return *sim_; }
+  ShipSimulation& simulation() { return ship_->simulation(); }
+  const ShipSimulation& simulation() const { return ship_->simulation(); }
   btDiscreteDynamicsWorld& world() { return *world_; }
-  btRigidBody& ship_body() { return *body_; }
-  const IceShipAction& action() const { return *action_; }
+  btRigidBody& ship_body() { return hull_->body(); }
+  AttachedShip& ship() { return *ship_; }
+  const IceShipAction& action() const { return ship_->action(); }
 
  private:
-  std::unique_ptr<ShipSimulation> sim_;
+  void check() const;
+
   std::unique_ptr<btDefaultCollisionConfiguration> config_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btDbvtBroadphase> broadphase_;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
   std::unique_ptr<btDiscreteDynamicsWorld> world_;
-  std::unique_ptr<btConvexHullShape> shape_;
-  std::unique_ptr<btDefaultMotionState> motion_;
-  std::unique_ptr<btRigidBody> body_;
-  std::unique_ptr<IceShipAction> action_;
+  std::unique_ptr<HullBody> hull_;
+  std::unique_ptr<AttachedShip> ship_;
 };
 
 }  // namespace levelice

@@ -1,7 +1,9 @@
 // All generalized forces on the ship at one state, one buffer per mechanism
 // (STYLE.md 3), summed into `total` (MODEL.md §7, Eq. 24-26):
 //   F1 = F1ice + F1p,  F2 = F2ice + F2p + F2c,  F6 = F6ice + F6p + F6c
-// plus the Coriolis-centripetal terms (MODEL.md §8 Decision).
+// plus the Coriolis-centripetal terms (MODEL.md §8 Decision) and an external
+// force from outside the model (the contacts of other Bullet bodies with the
+// ship in a user's world, attached_ship.hpp; zero when running standalone).
 #pragma once
 
 #include "levelice/engine/controls.hpp"
@@ -19,6 +21,7 @@ struct ForceBuffers {
   Vec3 rudder = Vec3::Zero();          ///< Eq. 17-20
   Vec3 crossflow = Vec3::Zero();       ///< Eq. 22-23
   Vec3 coriolis = Vec3::Zero();        ///< -C(nu) nu
+  Vec3 external = Vec3::Zero();        ///< from outside the model (ForceContext::external)
   double ittc_surge = 0;               ///< Eq. 21, reported only (N)
   double rudder_flow_speed = 0;        ///< m/s
   Vec3 total = Vec3::Zero();
@@ -38,6 +41,10 @@ struct ForceContext {
   /// at the edge and is soon fully in ice).
   Vec2 edge_point{0, 0}, edge_normal{1, 0};
   bool coriolis = true;
+  /// A generalized force (F1, F2 in N, F6 in N m) in the body frame from
+  /// outside the model, held over the step (the attached ship's contact
+  /// forces from other Bullet bodies).
+  Vec3 external = Vec3::Zero();
 };
 
 /// Forces at state s with controls c; `eval` receives the ice evaluation.

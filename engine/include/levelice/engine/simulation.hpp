@@ -94,8 +94,16 @@ class ShipSimulation {
   /// Breaks since the last call (time, wedge, area, outline).
   std::vector<BreakEvent> take_breaks();
 
-  /// Replaces the scenario's controls from now on (API users, e.g. a joystick).
+  /// Replaces the scenario's controls from now on (API users, e.g. a joystick);
+  /// std::nullopt returns to the scenario's.  Takes effect at the next step.
   void set_controls(std::optional<ControlState> c) { override_ = c; }
+
+  /// A generalized force (F1, F2 in N, F6 in N m about z through the origin
+  /// of B) in the body frame, added to the total in every force evaluation
+  /// of the following steps until changed (ForceBuffers::external).  In
+  /// towed mode it is recorded but does not move the ship.
+  void set_external_force(const Vec3& tau_B) { ctx_.external = tau_B; }
+  const Vec3& external_force() const { return ctx_.external; }
 
  private:
   struct Advance {
