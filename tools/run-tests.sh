@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Installs the packages (if missing), builds, and runs the whole test suite.
-# Exits with ctest's status.
+# Installs the packages (if missing), builds, runs the whole test suite, then
+# tests the installed package from a user's project (tools/test-consumer.sh).
+# Exits non-zero if either fails.
 #   usage: bash tools/run-tests.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 bash tools/setup-debian.sh
 bash tools/build.sh
-exec ctest --test-dir build --output-on-failure -j2
+ctest --test-dir build --output-on-failure -j2
+bash tools/test-consumer.sh

@@ -137,6 +137,7 @@ void IceShipAction::updateAction(btCollisionWorld* world, btScalar dt_bullet) {
     // stopped by numerical trouble: the ship stays where it was
     body_.setLinearVelocity(btVector3(0, 0, 0));
     body_.setAngularVelocity(btVector3(0, 0, 0));
+    keep_asleep(world);
     return;
   }
   last_impulse_E_ = collect_contact_impulse(world);
@@ -166,10 +167,35 @@ void IceShipAction::updateAction(btCollisionWorld* world, btScalar dt_bullet) {
     error_ = e.what();
     body_.setLinearVelocity(btVector3(0, 0, 0));
     body_.setAngularVelocity(btVector3(0, 0, 0));
+    keep_asleep(world);
     return;
   }
   if (n > 0) bank_E_ = Vec3::Zero();
   mirror();
+  keep_asleep(world);
+}
+
+void IceShipAction::keep_asleep(btCollisionWorld* world) {
+  // The body is kept ISLAND_SLEEPING so that stepSimulation's
+  // saveKinematicState skips it and the velocity set here is the one
+  // Bullet's solver sees in every substep (see the header).  A sleeping
+  // body's box is only updated with m_forceUpdateAllAabbs (the default), so
+  // update it here, and wake the sleeping dynamic bodies that touch it when
+  // it moves (a kinematic body that is awake does that in Bullet's island
+  // manager).
+  world->updateSingleAabb(&body_);
+  const bool moving = !body_.getLinearVelocity().fuzzyZero() || !body_.getAngularVelocity().fuzzyZero();
+  if (moving) {
+    btDispatcher* disp = world->getDispatcher();
+    for (int i = 0; i < disp->getNumManifolds(); ++i) {
+      btPersistentManifold* m = disp->getManifoldByIndexInternal(i);
+      if (m->getBody0() != &body_ && m->getBody1() != &body_) continue;
+      auto* other = const_cast<btCollisionObject*>(m->getBody0() == &body_ ? m->getBody1() : m->getBody0());
+      if (!other->isStaticOrKinematicObject() && other->getActivationState() == ISLAND_SLEEPING)
+        other->activate();
+    }
+  }
+  body_.forceActivationState(ISLAND_SLEEPING);
 }
 
 void IceShipAction::debugDraw(btIDebugDraw* drawer) {
@@ -211,7 +237,7 @@ AttachedShip::AttachedShip(btDiscreteDynamicsWorld& world, btRigidBody& body, co
   sim_ = std::make_unique<ShipSimulation>(sc);   // validates: InputError
 
   // the body becomes kinematic, mass 0 (a kinematic body with a mass would be
-  // pushed by Bullet's solver)
+  // pushed by Bullet's solver), and asleep (keep_asleep)
   saved_.collision_flags = body.getCollisionFlags();
   saved_.activation_state = body.getActivationState();
   saved_.deactivation_time = body.getDeactivationTime();
@@ -220,7 +246,7 @@ AttachedShip::AttachedShip(btDiscreteDynamicsWorld& world, btRigidBody& body, co
   saved_.was_in_world = in_world(world, body);
   body.setMassProps(0, btVector3(0, 0, 0));
   body.setCollisionFlags(body.getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-  body.forceActivationState(DISABLE_DEACTIVATION);
+  body.forceActivationState(ISLAND_SLEEPING);   // IceShipAction::keep_asleep
   action_ = std::make_unique<IceShipAction>(*sim_, body, d(tr.getOrigin().z()));
   action_->set_log_breaks(options.log_breaks);
   if (!saved_.was_in_world) {

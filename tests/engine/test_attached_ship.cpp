@@ -243,6 +243,80 @@ TEST_CASE("Attached: the ship feels the contact impulses of a dynamic body on it
   CHECK(vb == Approx(du_block).epsilon(0.02));   // the block went along
 }
 
+TEST_CASE("Attached: in a turn the deck carries a box smoothly, substep after substep", "[attached]") {
+  // A 20 t box on the aft deck (x = -25 m) of a ship turning from 5 m/s with
+  // the rudders at 0.5 rad.  The box moves with the deck, so the lateral
+  // impulse the ship feels in each substep h is minus the box's mass times
+  // the acceleration of that deck point, a_y = v' + r u + r' x (body frame),
+  // times h.  Regression: with Bullet's own kinematic velocity (recomputed
+  // at every stepSimulation call from the float quaternion difference) the
+  // deck jerked under the box every first substep and these impulses
+  // alternated at about 50 times their size (rms error 12 times the rms
+  // impulse; now 0.085 times: the box follows the deck one substep late).
+  Scenario sc = open_water_scenario(1.0, 0.005);
+  sc.initial.u = 5.0;
+  sc.controls.rudder = 0.5;
+  UserWorld u;
+  HullBody hull(sc);
+  AttachedShip ship(u.world, hull.body(), sc);
+  const double m = 2.0e4, h = d(btScalar(1.0 / 120.0));
+  btRigidBody& box = u.box(btVector3(btScalar(1.5), btScalar(1.2), btScalar(1.3)),
+                           btVector3(-25, 0, btScalar(3.04 + 1.3 + 0.002)), m);
+  box.setLinearVelocity(btVector3(5, 0, 0));
+  struct Log {
+    AttachedShip* ship;
+    btRigidBody* box;
+    double m, h;
+    long n = 0;
+    double err2 = 0, ref2 = 0;
+  } log{&ship, &box, m, h};
+  u.world.setInternalTickCallback(
+      [](btDynamicsWorld* w, btScalar) {
+        auto* l = static_cast<Log*>(w->getWorldUserInfo());
+        if (l->ship->world_time() < 1.0) return;   // the box has settled
+        const KinematicState& s = l->ship->state();
+        const Vec3& J = l->ship->action().last_contact_impulse();
+        const Vec2 J_B = s.eta.rotate_to_body({J(0), J(1)});
+        const btVector3 p = l->box->getWorldTransform().getOrigin();
+        const double x = s.eta.to_body({d(p.x()), d(p.y())}).x();
+        const double a_y = s.nu_dot(1) + s.nu(2) * s.nu(0) + s.nu_dot(2) * x;
+        const double expected = -l->m * a_y * l->h;
+        l->err2 += (J_B.y() - expected) * (J_B.y() - expected);
+        l->ref2 += expected * expected;
+        ++l->n;
+      },
+      &log, false);
+  for (int i = 0; i < 600; ++i) u.world.stepSimulation(btScalar(1.0 / 60.0), 4, btScalar(1.0 / 120.0));
+  const double rms_err = std::sqrt(log.err2 / static_cast<double>(log.n));
+  const double rms_ref = std::sqrt(log.ref2 / static_cast<double>(log.n));
+  INFO("rms lateral impulse " << rms_ref << " N s expected, rms error " << rms_err << " over " << log.n
+                              << " substeps; turned " << ship.state().eta.psi << " rad");
+  CHECK(ship.state().eta.psi > 0.3);   // it turned
+  CHECK(rms_ref > 5.0);                // and the deck's lateral acceleration is felt
+  CHECK(rms_err < 0.15 * rms_ref);
+  const btVector3 p = box.getWorldTransform().getOrigin();
+  CHECK(ship.state().eta.to_body({d(p.x()), d(p.y())}).x() == Approx(-25.0).margin(0.2));   // did not slide
+}
+
+TEST_CASE("Attached: a box asleep on a stopped ship wakes up when the ship moves off", "[attached]") {
+  // The hull body is kept asleep (attached_ship.hpp), so the action wakes the
+  // sleeping bodies that touch it when it moves.
+  Scenario sc = open_water_scenario(0.0, 0.01);
+  UserWorld u;
+  HullBody hull(sc);
+  AttachedShip ship(u.world, hull.body(), sc);
+  btRigidBody& box = u.box(btVector3(1, 1, 1), btVector3(-20, 0, btScalar(4.05)), 1.0e4);
+  for (int i = 0; i < 300; ++i) u.world.stepSimulation(btScalar(1.0 / 60.0), 4, btScalar(1.0 / 120.0));
+  CHECK(box.getActivationState() == ISLAND_SLEEPING);   // 5 s at rest
+  ship.set_controls(ControlState{1.0, 0.0});
+  for (int i = 0; i < 300; ++i) u.world.stepSimulation(btScalar(1.0 / 60.0), 4, btScalar(1.0 / 120.0));
+  const btVector3 p = box.getWorldTransform().getOrigin();
+  INFO("ship at " << ship.state().eta.x << ", box at " << p.x());
+  CHECK(ship.state().eta.x > 3.0);
+  CHECK(d(p.x()) - ship.state().eta.x == Approx(-20.0).margin(0.2));   // carried along
+  CHECK(d(p.z()) == Approx(4.04).margin(0.05));
+}
+
 TEST_CASE("Attached: static bodies are not felt, the ship passes through them", "[attached]") {
   // A static pier straddling the ship's track: Bullet makes no contact
   // response between two bodies of infinite mass, so the run is the run
@@ -343,7 +417,7 @@ TEST_CASE("Attached to a body already in the world, detach restores the body", "
     AttachedShip ship(a.world, hull, sc);
     CHECK(hull.isKinematicObject());
     CHECK(hull.getInvMass() == 0);
-    CHECK(hull.getActivationState() == DISABLE_DEACTIVATION);
+    CHECK(hull.getActivationState() == ISLAND_SLEEPING);
     CHECK(a.world.getNumCollisionObjects() == 3);   // not added twice
     CHECK(ship.state().eta.x == 10.0);              // started at the body's pose
     CHECK(ship.state().eta.y == -3.0);

@@ -22,8 +22,9 @@
 // scenario's initial x, y and heading are replaced; AttachOptions::start)
 // with the scenario's initial velocities, and the scenario's ice edge is laid
 // ahead of it.  The body is made kinematic (CF_KINEMATIC_OBJECT, mass 0,
-// DISABLE_DEACTIVATION) and added to the world if it is not in it; one
-// IceShipAction is added.  Nothing else in the world is touched.
+// kept asleep: see "The body's velocity") and added to the world if it is
+// not in it; one IceShipAction is added.  Nothing else in the world is
+// touched.
 //
 // Time.  Each Bullet substep (any stepSimulation(timeStep, maxSubSteps,
 // fixedTimeStep), including maxSubSteps = 0) runs as many ship steps of the
@@ -55,14 +56,17 @@
 // infinite mass, and the ship passes through them; steer clear of them.
 // Rolling-friction torques are not collected.
 //
-// Velocity at the start of a stepSimulation call.  Bullet recomputes a
-// kinematic body's velocity at the start of every stepSimulation call from
-// its motion over the previous call divided by this call's time; the action
-// sets the ship's exact velocity after every substep.  So the first substep
-// of a call sees the previous call's mean velocity scaled by (previous
-// call's time / this call's time): right when successive calls run the same
-// number of substeps, off when they do not (e.g. maxSubSteps = 0 with a
-// varying timeStep).
+// The body's velocity.  The action sets the ship's exact velocity (at the
+// world's time) after every substep, and it is what Bullet's solver uses for
+// the contacts of the next.  For that, the body is kept ISLAND_SLEEPING:
+// Bullet otherwise recomputes an awake kinematic body's velocity at the
+// start of every stepSimulation call from its motion over the previous call
+// (btRigidBody::saveKinematicState), and in float the yaw rate from a
+// quaternion difference over one frame is quantized to a few hundredths of a
+// rad/s (the deck then jerks under the bodies on it every first substep).
+// Because it sleeps, the action updates the body's broadphase box itself and
+// wakes the sleeping dynamic bodies that touch it when it moves, as Bullet
+// does for an awake kinematic body.  (isActive() on the hull body is false.)
 //
 // Detaching (detach() or the destructor) removes the action, removes the
 // body if attach added it, and restores the body's collision flags, mass and
@@ -94,11 +98,10 @@
 // it; the two builds have the same symbol names).  levelice records the
 // precision it was built with in levelice/config.hpp.
 static_assert(sizeof(btScalar) == (LEVELICE_BULLET_DOUBLE_PRECISION ? sizeof(double) : sizeof(float)),
-              "levelice: Bullet precision mismatch. levelice was built against " LEVELICE_BULLET_PRECISION_NAME
-              " Bullet but this file sees the other btScalar (BT_USE_DOUBLE_PRECISION is "
-              "defined here iff it was not defined when levelice was built); use the same Bullet build "
-              "(Debian: bullet.pc is float, bullet-float64.pc is double) or rebuild levelice with "
-              "-DLEVELICE_BULLET_DOUBLE=ON/OFF");
+              "levelice: Bullet precision mismatch: levelice was built with " LEVELICE_BULLET_PRECISION_NAME
+              " and this file is compiled with the other precision (BT_USE_DOUBLE_PRECISION must be defined "
+              "exactly when levelice's Bullet is double). Use one Bullet build (Debian: bullet.pc is float, "
+              "bullet-float64.pc is double), or rebuild levelice with the other LEVELICE_BULLET_DOUBLE");
 
 namespace levelice {
 
@@ -166,6 +169,7 @@ class IceShipAction : public btActionInterface {
  private:
   Vec3 collect_contact_impulse(btCollisionWorld* world) const;
   void mirror();
+  void keep_asleep(btCollisionWorld* world);
 
   ShipSimulation& sim_;
   btRigidBody& body_;
