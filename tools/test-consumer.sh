@@ -38,6 +38,20 @@ cmake --build "$tmp/consumer" > "$tmp/build.log" || { cat "$tmp/build.log"; exit
 "$tmp/consumer/consumer" "$(standalone towed)" "$scenes/towed.toml" $duration $steady_from deck
 "$tmp/consumer/consumer" "$(standalone transit)" "$scenes/transit.toml" $duration $steady_from quay
 
+# the example scene builds against the package and writes its outputs
+echo "test-consumer: building scenes/examples/cargo_in_ice against the package"
+cmake -S scenes/examples/cargo_in_ice -B "$tmp/cargo" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$prefix" > "$tmp/cargo-configure.log" || { cat "$tmp/cargo-configure.log"; exit 1; }
+cmake --build "$tmp/cargo" > "$tmp/cargo-build.log" || { cat "$tmp/cargo-build.log"; exit 1; }
+"$tmp/cargo/cargo_in_ice" --duration 2 --out "$tmp/cargo-out"
+# 2 s at 30 frames/s: 61 frames of 11 moving bodies (the ship, 6 containers, 4 drums) + the header
+rows=$(wc -l < "$tmp/cargo-out/frames.csv")
+[ "$rows" -eq $((61 * 11 + 1)) ] || { echo "test-consumer: FAILED: frames.csv has $rows lines" >&2; exit 1; }
+for f in scene.json timeseries.csv ice_edge.csv; do
+  [ -s "$tmp/cargo-out/$f" ] || { echo "test-consumer: FAILED: no $f" >&2; exit 1; }
+done
+echo "test-consumer: the example scene ran: ok"
+
 # float and double Bullet must not be mixed: a project that defines
 # BT_USE_DOUBLE_PRECISION is refused by find_package ...
 if cmake -S tests/consumer -B "$tmp/double-configure" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" \
