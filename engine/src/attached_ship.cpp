@@ -4,6 +4,7 @@
 
 #include "levelice/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -17,6 +18,9 @@ double d(btScalar v) { return static_cast<double>(v); }
 /// A substep within this fraction of dt of a whole number of ship steps
 /// counts as that number (float substeps of a double dt).
 constexpr double kClockSnap = 1e-6;
+
+/// A hull point slower than this (m/s) does not wake the bodies asleep on it.
+constexpr double kWakeSpeed = 1e-5;
 
 std::string show(const btVector3& v) {
   std::ostringstream s;
@@ -87,6 +91,8 @@ HullBody::~HullBody() = default;
 
 IceShipAction::IceShipAction(ShipSimulation& sim, btRigidBody& body, double z)
     : sim_(sim), body_(body), z_(z) {
+  for (std::size_t i = 0; i < sim.hull().size(); ++i)
+    hull_radius_ = std::max(hull_radius_, sim.hull().node(i).norm());
   mirror();
 }
 
@@ -184,7 +190,11 @@ void IceShipAction::keep_asleep(btCollisionWorld* world) {
   // it moves (a kinematic body that is awake does that in Bullet's island
   // manager).
   world->updateSingleAabb(&body_);
-  const bool moving = !body_.getLinearVelocity().fuzzyZero() || !body_.getAngularVelocity().fuzzyZero();
+  // "moving": the fastest hull point faster than kWakeSpeed (a ship at rest
+  // drifts at ~1e-7 m/s from the contact impulses of the bodies on it)
+  const double speed = d(body_.getLinearVelocity().length()) +
+                       std::abs(d(body_.getAngularVelocity().z())) * hull_radius_;
+  const bool moving = speed > kWakeSpeed;
   if (moving) {
     btDispatcher* disp = world->getDispatcher();
     for (int i = 0; i < disp->getNumManifolds(); ++i) {

@@ -31,7 +31,7 @@
 // scenario's dt as fit into the world's elapsed time: a clock accumulates
 // the substeps and a ship step is taken whenever a whole dt has accumulated
 // (a float substep within 1e-6 dt of a multiple of dt counts as that
-// multiple, so stepSimulation(n dt, n, dt) runs exactly n ship steps).  The
+// multiple, so a substep of float(dt) runs exactly one ship step).  The
 // ship's time therefore trails the world's by lag() in [0, dt), and the body
 // is shown at the world's time: its transform and velocities are the ship
 // state advanced over lag() at constant acceleration (Eq. 29-30 with
@@ -62,11 +62,13 @@
 // Bullet otherwise recomputes an awake kinematic body's velocity at the
 // start of every stepSimulation call from its motion over the previous call
 // (btRigidBody::saveKinematicState), and in float the yaw rate from a
-// quaternion difference over one frame is quantized to a few hundredths of a
-// rad/s (the deck then jerks under the bodies on it every first substep).
+// quaternion difference over one frame is coarse: measured over 1/60 s,
+// yaw rates of 0.0005 to 0.02 rad/s all come out as 0 and 0.05 as 0.041
+// (the deck then jerks under the bodies on it every first substep).
 // Because it sleeps, the action updates the body's broadphase box itself and
-// wakes the sleeping dynamic bodies that touch it when it moves, as Bullet
-// does for an awake kinematic body.  (isActive() on the hull body is false.)
+// wakes the sleeping dynamic bodies that touch it when it moves (a hull point
+// faster than 1e-5 m/s), as Bullet does for an awake kinematic body.
+// (isActive() on the hull body is false.)
 //
 // Detaching (detach() or the destructor) removes the action, removes the
 // body if attach added it, and restores the body's collision flags, mass and
@@ -161,7 +163,8 @@ class IceShipAction : public btActionInterface {
   /// and the moment about z through the ship's origin, N m s.
   const Vec3& last_contact_impulse() const { return last_impulse_E_; }
   const std::string& error() const { return error_; }
-  /// Called after every ship step (before the body is written).
+  /// Called after every ship step, from inside stepSimulation (before the
+  /// body is written): read the simulation, do not change the world.
   void set_on_step(std::function<void(const ShipSimulation&)> f) { on_step_ = std::move(f); }
   /// false: breaks are discarded after each step (and after on_step).
   void set_log_breaks(bool keep) { log_breaks_ = keep; }
@@ -174,6 +177,7 @@ class IceShipAction : public btActionInterface {
   ShipSimulation& sim_;
   btRigidBody& body_;
   double z_;
+  double hull_radius_ = 0;         // farthest waterline node from the origin, m
   double pending_ = 0;             // accumulated world time not yet stepped, s
   Vec3 bank_E_ = Vec3::Zero();     // contact impulse not yet delivered (E; z: moment)
   Vec3 last_impulse_E_ = Vec3::Zero();
@@ -245,7 +249,8 @@ class AttachedShip {
   btRigidBody& body() { return *body_; }
   /// Empty, or the NumericalError message that stopped the ship.
   const std::string& numerical_error() const { return action_->error(); }
-  /// Called after every ship step, e.g. to record a time series.
+  /// Called after every ship step, e.g. to record a time series (from
+  /// inside stepSimulation: read the simulation, do not change the world).
   void set_on_step(std::function<void(const ShipSimulation&)> f) { action_->set_on_step(std::move(f)); }
 
  private:
