@@ -26,7 +26,8 @@ add_library(levelice_warnings INTERFACE)
 target_compile_options(levelice_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor -Woverloaded-virtual)
 if(LEVELICE_SANITIZE)
-  target_compile_options(levelice_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_compile_options(levelice_warnings INTERFACE -fsanitize=address,undefined
+    -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(levelice_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 if(LEVELICE_FUZZ)
