@@ -264,11 +264,12 @@ def main():
       "(`build/bin/levelice spectrum DIR`). Data: docs/validation/transit_spectrum.csv, turning_spectrum.csv "
       "(f ≤ 10 Hz).")
     w("")
-    w("| run | segments | peak frequency | variance | power below 1 Hz | fraction below 1 Hz |")
-    w("|---|---|---|---|---|---|")
+    w("| run | segments | peak frequency | peak above 0.5 Hz | variance | power below 1 Hz | fraction below 1 Hz |")
+    w("|---|---|---|---|---|---|---|")
     for name in ("transit", "turning", "towed_5"):
         s = spec[name]
-        w("| %s | %d | %.2f Hz | %.3g N² | %.3g N² | %.1f %% |" % (name, s["segments"], s["peak_frequency_Hz"],
+        w("| %s | %d | %.2f Hz | %.2f Hz | %.3g N² | %.3g N² | %.1f %% |" % (name, s["segments"], s["peak_frequency_Hz"],
+                                                                s["peak_frequency_above_0.5Hz"],
                                                                 s["variance"], s["power_below_1Hz"],
                                                                 100 * s["fraction_below_1Hz"]))
     w("")

@@ -96,6 +96,8 @@ int spectrum_command(const SpectrumArgs& a) {
   j["power_below_1Hz"] = sp.band_power(0, 1.0);
   j["fraction_below_1Hz"] = total > 0 ? sp.band_power(0, 1.0) / total : 0.0;
   j["peak_frequency_Hz"] = sp.peak_frequency(sp.df * 0.5);
+  // above the slow speed and heading variations: the breaking frequency
+  j["peak_frequency_above_0.5Hz"] = sp.peak_frequency(0.5);
   write_file_atomic(dir / "spectrum.json", j.dump(2) + "\n");
   std::cout << j.dump(2) << '\n';
   return kOk;
