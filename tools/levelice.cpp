@@ -18,6 +18,10 @@ int main(int argc, char** argv) {
   Commands cmds;
   add_run_command(app, cmds);
   add_lindqvist_command(app, cmds);
+  add_hv_command(app, cmds);
+  add_circle_command(app, cmds);
+  add_sweep_command(app, cmds);
+  add_plot_command(app, cmds);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -19,6 +19,11 @@ using Commands = std::vector<Command>;
 
 void add_run_command(CLI::App& app, Commands& cmds);
 void add_lindqvist_command(CLI::App& app, Commands& cmds);
+// sweeps and plots (tools/cli/cmd_hv.cpp, cmd_circle.cpp, cmd_sweep.cpp, cmd_plot.cpp)
+void add_hv_command(CLI::App& app, Commands& cmds);
+void add_circle_command(CLI::App& app, Commands& cmds);
+void add_sweep_command(CLI::App& app, Commands& cmds);
+void add_plot_command(CLI::App& app, Commands& cmds);
 
 /// Path of the default ship file (Tor Viking II).
 std::string default_ship_path();

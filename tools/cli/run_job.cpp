@@ -97,6 +97,7 @@ RunOutcome run_scenario(const Scenario& sc, const RunRequest& req) {
                        sim.time(), sc.run.duration, sim.state().nu(0), sim.counters().breaks);
         }
       }
+      if (req.until && req.until(sim)) break;
     }
   } catch (const NumericalError& e) {
     out.exit_code = kNumerical;

@@ -25,6 +25,9 @@ struct RunRequest {
   bool progress = false;
   /// Called after every step (e.g. to take video frames); must not change the simulation.
   std::function<void(const ShipSimulation&)> on_step;
+  /// Called after every step (after on_step); returning true ends the run
+  /// there, as complete (e.g. a sweep detected a steady state).
+  std::function<bool(const ShipSimulation&)> until;
 };
 
 struct RunOutcome {

@@ -1,0 +1,219 @@
+// What the sweeps compute from a run, alone: steady-speed detection, the
+// circle fit, channel re-entry, Lindqvist's static h-v point, value lists.
+#include <catch2/catch.hpp>
+
+#include "cli/analysis.hpp"
+#include "cli/sweep.hpp"
+
+#include "levelice/engine/forces.hpp"
+#include "levelice/error.hpp"
+#include "levelice/ice/lindqvist.hpp"
+#include "levelice/scenes/loader.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+using namespace levelice;
+using namespace levelice::cli;
+
+namespace {
+const std::string kScenes = std::string(LEVELICE_SOURCE_DIR) + "/scenes";
+constexpr double kPi = std::numbers::pi;
+
+struct Detection {
+  double t = -1;     // when it fired
+  double lag = 0;    // limit - reported mean
+  SpanSums w;
+};
+
+// u(t) = limit + a exp(-t / tau), sampled every dt
+Detection detect(double limit, double a, double tau, const SteadySpeedOptions& o, double dt) {
+  SteadySpeedDetector d(o, dt);
+  Detection r;
+  for (long k = 1; k <= 1000000; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    if (d.add(t, limit + a * std::exp(-t / tau), 0, 0, 1e5, 5e4, 2e5)) {
+      r.t = t;
+      break;
+    }
+  }
+  r.w = d.steady_window();
+  r.lag = r.w.mean_u() - limit;
+  return r;
+}
+}  // namespace
+
+TEST_CASE("steady speed: an exponential approach is caught within the documented lag", "[analysis][steady]") {
+  // Two window differences must be below the tolerance; the older one,
+  // m(T-3W) - m(T-2W) = a (tau/W)(1 - e^(-W/tau))^2 e^(-(T-3W)/tau), bounds
+  // the mean gap over the steady window [T-3W, T], a tau/(3W) (e^(3W/tau) - 1)
+  // e^(-T/tau): their ratio is 0.79 for tau = W and 1.67 for tau = 2W
+  // (README, levelice hv --help).
+  const SteadySpeedOptions o{5.0, 0.02, 3, 6000.0};
+  for (double tau : {5.0, 10.0}) {
+    CAPTURE(tau);
+    const Detection d = detect(2.0, 3.0, tau, o, 0.01);
+    REQUIRE(d.t > 0);
+    CHECK(std::fmod(d.t + 1e-9, 5.0) < 1e-6);   // at a window end
+    CHECK(d.w.n == 1500);                        // three windows of 500 steps
+    CHECK(d.w.t0 == Approx(d.t - 15).margin(1e-9));
+    CHECK(d.w.t1 == Approx(d.t).margin(1e-9));
+    CHECK(d.lag > 0);
+    CHECK(d.lag < (tau == 5.0 ? 0.79 : 1.67) * o.tolerance + 1e-6);
+    CHECK(d.lag > (tau == 5.0 ? 0.79 : 1.67) * std::exp(-5.0 / tau) * o.tolerance - 1e-6);
+    CHECK(d.w.ice / static_cast<double>(d.w.n) == Approx(1e5));
+  }
+  // a falling approach is caught the same way, from above
+  const Detection f = detect(1.0, -2.0, 5.0, o, 0.01);
+  CHECK(f.lag < 0);
+  CHECK(-f.lag < 0.79 * o.tolerance + 1e-6);
+}
+
+TEST_CASE("steady speed: a steady drift or a slow oscillation is never steady", "[analysis][steady]") {
+  const SteadySpeedOptions o{5.0, 0.02, 3, 600.0};
+  SteadySpeedDetector ramp(o, 0.01), wave(o, 0.01), noisy(o, 0.01);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.2);
+  bool r = false, w = false, n = false;
+  for (long k = 1; k <= 60000; ++k) {
+    const double t = static_cast<double>(k) * 0.01;
+    r = ramp.add(t, 1 + 0.005 * t, 0, 0, 0, 0, 0) || r;   // 0.025 m/s per window
+    w = wave.add(t, 3 + 0.2 * std::sin(2 * kPi * t / 40), 0, 0, 0, 0, 0) || w;  // 40 s period
+    n = noisy.add(t, 3 + noise(rng), 0, 0, 0, 0, 0) || n;  // white noise averages out
+  }
+  CHECK_FALSE(r);
+  CHECK_FALSE(w);
+  CHECK(n);
+  CHECK(ramp.window_means().size() == 120);
+  CHECK(ramp.window_means()[1] - ramp.window_means()[0] == Approx(0.025));
+}
+
+TEST_CASE("steady speed: bad options are refused with the option named", "[analysis][steady][errors]") {
+  CHECK_THROWS_WITH(SteadySpeedDetector(SteadySpeedOptions{0.0, 0.02, 3, 600}, 0.005),
+                    Catch::Contains("--window"));
+  CHECK_THROWS_WITH(SteadySpeedDetector(SteadySpeedOptions{20.0, 0.02, 3, 600}, 0.007),
+                    Catch::Contains("whole number of time steps"));
+  CHECK_THROWS_WITH(SteadySpeedDetector(SteadySpeedOptions{20.0, -1, 3, 600}, 0.005),
+                    Catch::Contains("--tolerance"));
+  CHECK_THROWS_WITH(SteadySpeedDetector(SteadySpeedOptions{20.0, 0.02, 1, 600}, 0.005),
+                    Catch::Contains("--windows"));
+  CHECK_THROWS_WITH(SteadySpeedDetector(SteadySpeedOptions{20.0, 0.02, 3, 50}, 0.005),
+                    Catch::Contains("--max-time"));
+}
+
+TEST_CASE("circle fit: exact on a circle, geometric on a short noisy arc, refuses a line", "[analysis][circle]") {
+  std::vector<double> x, y;
+  for (int i = 0; i <= 90; ++i) {
+    const double a = 0.3 + i * kPi / 180;   // a 90-degree arc
+    x.push_back(120 + 250 * std::cos(a));
+    y.push_back(-40 + 250 * std::sin(a));
+  }
+  CircleFit f = fit_circle(x, y);
+  REQUIRE(f.ok);
+  CHECK(f.cx == Approx(120).margin(1e-6));
+  CHECK(f.cy == Approx(-40).margin(1e-6));
+  CHECK(f.radius == Approx(250).epsilon(1e-10));
+  CHECK(f.rms < 1e-6);
+
+  // 40 degrees of arc with 1 m noise: Kasa's algebraic fit is biased low on
+  // short arcs; the geometric refinement gets the radius within a few metres
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  x.clear();
+  y.clear();
+  for (int i = 0; i <= 400; ++i) {
+    const double a = i * 0.1 * kPi / 180;
+    const double rr = 250 + noise(rng);
+    x.push_back(rr * std::cos(a));
+    y.push_back(rr * std::sin(a));
+  }
+  f = fit_circle(x, y);
+  REQUIRE(f.ok);
+  CHECK(std::abs(f.radius - 250) < 5);
+  CHECK(f.rms == Approx(1.0).epsilon(0.1));
+
+  CHECK_FALSE(fit_circle({0, 1, 2, 3}, {0, 1, 2, 3}).ok);
+  CHECK_FALSE(fit_circle({0, 1}, {0, 1}).ok);
+}
+
+TEST_CASE("channel re-entry: found when a circular track closes, never on a straight one", "[analysis][circle]") {
+  // straight for 300 m, then a circle of radius 200 m turning to port, the
+  // bow 38 m ahead: the bow meets the straight channel (half-width 18 m)
+  // just before the circle closes
+  const double R = 200, bow = 38, half = 18, speed = 4, dt = 0.05;
+  ChannelTracker c(bow, half, 150);
+  double x = 0, y = 0, psi = 0, turned = -1;
+  for (long k = 0; k < 100000; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    if (x < 300 && psi == 0) {
+      x = speed * t;
+    } else {
+      psi += speed / R * dt;
+      x = 300 + R * std::sin(psi);
+      y = R * (1 - std::cos(psi));
+    }
+    if (c.add(x, y, psi)) {
+      turned = psi * 180 / kPi;
+      break;
+    }
+  }
+  // the bow point, x = 300 + R sin(psi) + bow cos(psi), y = R(1 - cos psi) +
+  // bow sin psi, comes within 18 m of the straight part (y = 0) first at
+  // psi = 322.7 degrees (solved by hand); track samples are 2 m apart
+  CHECK(turned > 321.5);
+  CHECK(turned < 323.5);
+
+  ChannelTracker s(bow, half, 150);
+  bool any = false;
+  for (int k = 0; k < 5000; ++k) any = s.add(k * 0.2, 0, 0) || any;
+  CHECK_FALSE(any);
+  CHECK(s.path_length() == Approx(999.8));
+}
+
+TEST_CASE("Lindqvist's static h-v point: Tnet equals R there, slower in thicker ice", "[analysis][lindqvist]") {
+  const Scenario sc = load_scenario(kScenes + "/transit.toml");
+  const LindqvistHull hull = lindqvist_hull(sc.ship);
+  double last = 1e9;
+  for (double h : {0.2, 0.6, 1.0, 1.4}) {
+    CAPTURE(h);
+    const double u = lindqvist_speed(sc, h);
+    REQUIRE(u > 0);
+    CHECK(u < sc.ship.propulsion.open_water_speed);
+    CHECK(u < last);
+    last = u;
+    IceProperties ice = sc.ice;
+    ice.thickness = h;
+    const double tnet = net_thrust(sc.ship.propulsion, u, 1.0);
+    const double r = lindqvist(hull, ice, sc.water, u).total;
+    CHECK(std::abs(tnet - r) < 1.0);   // N
+  }
+  // ice thick enough that R(h, 0) exceeds the bollard pull: no motion
+  IceProperties thick = sc.ice;
+  thick.thickness = 4.0;
+  REQUIRE(lindqvist(hull, thick, sc.water, 0).total > sc.ship.propulsion.bollard_pull);
+  CHECK(lindqvist_speed(sc, 4.0) == 0.0);
+}
+
+TEST_CASE("value lists: ranges include their end, print short, bad ones are refused", "[analysis][values]") {
+  const auto v = parse_values("--thickness", "0.2:1.4:0.1");
+  REQUIRE(v.size() == 13);
+  CHECK(v.front() == 0.2);
+  CHECK(v[1] == 0.3);     // not 0.30000000000000004
+  CHECK(v[7] == 0.9);
+  CHECK(v.back() == 1.4);
+  CHECK(parse_values("--thickness", "0.3, 0.5,0.7") == std::vector<double>{0.3, 0.5, 0.7});
+  CHECK(parse_values("--thickness", "0.6") == std::vector<double>{0.6});
+  CHECK(parse_values("--thickness", "0.5:0.5:0.1") == std::vector<double>{0.5});
+  CHECK(parse_values("--thickness", "0:1:0.3").size() == 4);   // 0, 0.3, 0.6, 0.9
+  CHECK_THROWS_WITH(parse_values("--thickness", "1:0:0.1"), Catch::Contains("--thickness") && Catch::Contains("TO"));
+  CHECK_THROWS_WITH(parse_values("--thickness", "0:1:0"), Catch::Contains("STEP"));
+  CHECK_THROWS_WITH(parse_values("--thickness", "0:1"), Catch::Contains("FROM:TO:STEP"));
+  CHECK_THROWS_WITH(parse_values("--thickness", "thin"), Catch::Contains("not a number"));
+  CHECK_THROWS_WITH(parse_values("--thickness", "0.3,,0.5"), Catch::Contains("empty item"));
+  CHECK_THROWS_WITH(parse_values("--thickness", "0:1000:0.01"), Catch::Contains("10000"));
+  CHECK(point_id("0.05") == "0.05");
+  CHECK(point_id("\"towed\"") == "_towed_");
+  CHECK(point_id("a/b c") == "a_b_c");
+  CHECK(point_id("..") == "_..");
+}

@@ -1,0 +1,92 @@
+// What the h-v and turning-circle sweeps compute from a run: pure functions
+// and small accumulators of plain numbers (STYLE.md 4), tested alone.
+#pragma once
+
+#include "levelice/engine/scenario.hpp"
+
+#include <cstddef>
+#include <vector>
+
+namespace levelice::cli {
+
+/// Steady-speed detection (levelice hv).  The run is cut into consecutive
+/// windows of `window` seconds; it is steady once the mean surge speeds of
+/// the last `windows` windows each differ from the one before by less than
+/// `tolerance` (m/s).  The steady window is those last `windows` windows.
+/// For an exponential approach with time constant tau the speed left to go
+/// at detection is about tolerance e^(-W/tau) / (1 - e^(-W/tau)).
+struct SteadySpeedOptions {
+  double window = 20.0;     ///< s
+  double tolerance = 0.02;  ///< m/s
+  int windows = 3;          ///< consecutive windows that must agree (>= 2)
+  double max_time = 600.0;  ///< s: the run ends here if never steady
+};
+
+/// Sums over a span of steps.
+struct SpanSums {
+  double t0 = 0, t1 = 0;
+  long n = 0;
+  double u = 0, ice = 0, ice_sq = 0, breaking = 0, tnet = 0, r = 0, v = 0;
+  void add(const SpanSums& o);
+  double mean_u() const { return n ? u / static_cast<double>(n) : 0.0; }
+};
+
+class SteadySpeedDetector {
+ public:
+  /// `dt`: the step; the window must hold a whole number of steps (to 1e-6).
+  SteadySpeedDetector(const SteadySpeedOptions& o, double dt);
+  /// One step's sample at time t (after the step); returns true when steady.
+  bool add(double t, double u, double v, double r, double ice_resistance, double breaking_resistance,
+           double net_thrust);
+  bool steady() const { return steady_; }
+  /// Means over the steady window (the last `windows` whole windows, or fewer
+  /// if the run was shorter).
+  SpanSums steady_window() const;
+  /// Mean surge speed of every whole window so far, m/s.
+  std::vector<double> window_means() const;
+
+ private:
+  SteadySpeedOptions o_;
+  double dt_;
+  long steps_per_window_;
+  SpanSums cur_;
+  std::vector<SpanSums> done_;
+  bool steady_ = false;
+};
+
+/// Least-squares circle: Kasa's algebraic fit, refined by Gauss-Newton on
+/// the geometric distances.  rms: root mean square of |p - c| - R, m.
+struct CircleFit {
+  double cx = 0, cy = 0, radius = 0, rms = 0;
+  bool ok = false;   ///< false for fewer than 3 points or collinear points
+};
+CircleFit fit_circle(const std::vector<double>& x, const std::vector<double>& y);
+
+/// Detects when the ship comes back into the channel it broke (levelice
+/// circle).  The track of the origin of B is kept, one sample per `spacing`
+/// metres of path; the ship has re-entered when the bow point (`bow` metres
+/// ahead of the origin along the heading) comes within `half_width` of a
+/// track sample left at least `min_path` metres of path earlier.
+class ChannelTracker {
+ public:
+  ChannelTracker(double bow, double half_width, double min_path, double spacing = 2.0);
+  /// Returns true once the bow is in the old channel (stays true).
+  bool add(double x, double y, double psi);
+  bool reentered() const { return reentered_; }
+  double path_length() const { return path_; }
+
+ private:
+  double bow_, half_width_, min_path_, spacing_;
+  double path_ = 0, last_x_ = 0, last_y_ = 0, since_sample_ = 0;
+  bool first_ = true, reentered_ = false;
+  std::vector<double> sx_, sy_, ss_;
+};
+
+/// Lindqvist's static h-v point: the surge speed at which the net thrust at
+/// power fraction k, Tnet(u) (Eq. 16, net_thrust), equals Lindqvist's total
+/// resistance R(h, u) (lindqvist.hpp) of the scenario's ship and ice at
+/// thickness h; 0 when R(h, 0) >= Tnet(0) (the ship does not move).
+/// Bisection on [0, vow] to 1e-9 m/s; Tnet - R decreases with u.
+double lindqvist_speed(const Scenario& sc, double thickness);
+
+}  // namespace levelice::cli

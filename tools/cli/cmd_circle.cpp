@@ -1,0 +1,284 @@
+// levelice circle [SCENE] --thickness ... [--rudder DEG] [--jobs N] [--resume] --out DIR
+//
+// Turning circle diameter per ice thickness: the scene (default
+// scenes/turning.toml: transit, then both rudders to 45 deg at 100 s) runs
+// until the ship comes back into the channel it broke, or has turned
+// --max-turn-deg, or --max-time.  The steady part of the track -- from the
+// moment the heading has turned --settle-deg since the rudder step to the
+// end -- is fitted with a least-squares circle (fit_circle).  Writes
+// DIR/circles.csv, DIR/tracks.csv, DIR/circles.png and DIR/tracks.png.
+#include "analysis.hpp"
+#include "commands.hpp"
+#include "plot.hpp"
+#include "run_job.hpp"
+#include "sweep_cli.hpp"
+
+#include "levelice/engine/recorder.hpp"
+#include "levelice/error.hpp"
+#include "levelice/scenes/loader.hpp"
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <sstream>
+
+namespace levelice::cli {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct CircleOptions {
+  double settle_deg = 90.0, max_turn_deg = 360.0, max_time = 2400.0, min_arc_deg = 90.0;
+};
+
+struct CircleArgs {
+  SweepArgs sweep;
+  std::string thickness;
+  double rudder_deg = std::numeric_limits<double>::quiet_NaN();
+  CircleOptions opt;
+  double spec_thickness = 0.5, spec_diameter = 500.0;
+};
+
+double cm(double v) { return std::round(v * 100.0) / 100.0; }
+
+json circle_point(const Scenario& sc, const CircleOptions& o) {
+  const double dt = sc.stepper.dt;
+  const double t_step = sc.controls.rudder_step_time;
+  // Decision: the channel's half-width is one beam (B/2 of the hull plus as
+  // much again for the drift of the hull in a turn); the old channel is the
+  // track left at least 2 Lpp of path earlier.
+  ChannelTracker channel(sc.ship.hull->x_max(), sc.ship.dims.beam, 2.0 * sc.ship.dims.lpp);
+  const long track_stride = std::max(1L, std::lround(1.0 / dt));
+  const long fit_stride = std::max(1L, std::lround(0.5 / dt));
+  long k = 0;
+  double psi_step = std::numeric_limits<double>::quiet_NaN(), psi_settle = 0, psi_end = 0;
+  bool settled = false;
+  std::string end = "max_time";
+  std::vector<double> fx, fy;
+  SpanSums acc;
+  json track = json::array();
+  RunRequest req;
+  req.until = [&](const ShipSimulation& sim) {
+    ++k;
+    const KinematicState& s = sim.state();
+    const double t = sim.time();
+    if (k % track_stride == 0) track.push_back({cm(t), cm(s.eta.x), cm(s.eta.y)});
+    const bool back = channel.add(s.eta.x, s.eta.y, s.eta.psi);
+    if (t < t_step - 1e-9) return false;
+    if (std::isnan(psi_step)) psi_step = s.eta.psi;
+    const double turned = std::abs(s.eta.psi - psi_step);
+    if (!settled && turned >= o.settle_deg * kDeg) {
+      settled = true;
+      psi_settle = s.eta.psi;
+      acc.t0 = t;
+    }
+    if (settled) {
+      const ForceBuffers& f = sim.forces();
+      acc.t1 = t;
+      ++acc.n;
+      acc.u += s.nu(0);
+      acc.v += s.nu(1);
+      acc.r += s.nu(2);
+      acc.ice += -f.ice()(0);
+      psi_end = s.eta.psi;
+      if (k % fit_stride == 0) {
+        fx.push_back(s.eta.x);
+        fy.push_back(s.eta.y);
+      }
+    }
+    if (back) {
+      end = "reentered";
+      return true;
+    }
+    if (turned >= o.max_turn_deg * kDeg) {
+      end = "max_turn";
+      return true;
+    }
+    return false;
+  };
+  const RunOutcome r = run_scenario(sc, req);
+  if (r.exit_code == kInterrupted) return nullptr;
+  if (r.exit_code != kOk) end = "stopped";
+  const CircleFit fit = fit_circle(fx, fy);
+  const double arc = std::abs(psi_end - psi_settle) / kDeg;
+  const double n = std::max<double>(1.0, static_cast<double>(acc.n));
+  json j;
+  j["thickness_m"] = sc.ice.thickness;
+  j["rudder_deg"] = sc.controls.rudder_step_angle / kDeg;
+  j["diameter_m"] = fit.ok ? json(2 * fit.radius) : json(nullptr);
+  j["centre_m"] = fit.ok ? json({fit.cx, fit.cy}) : json(nullptr);
+  j["fit_rms_m"] = fit.ok ? json(fit.rms) : json(nullptr);
+  j["fit_points"] = fx.size();
+  j["arc_deg"] = settled ? arc : 0.0;
+  j["fit_window_s"] = settled ? json({acc.t0, acc.t1}) : json(nullptr);
+  j["mean_speed_mps"] = acc.n ? json(acc.u / n) : json(nullptr);
+  j["mean_yaw_rate_degps"] = acc.n ? json(acc.r / n / kDeg) : json(nullptr);
+  j["drift_deg"] = acc.n ? json(std::atan2(-acc.v / n, acc.u / n) / kDeg) : json(nullptr);
+  j["ice_resistance_N"] = acc.n ? json(acc.ice / n) : json(nullptr);
+  j["end"] = end;
+  j["reentered"] = channel.reentered();
+  j["complete"] = r.exit_code == kOk;
+  j["converged"] = r.exit_code == kOk && fit.ok && settled && arc >= o.min_arc_deg;
+  if (r.exit_code != kOk) j["stopped"] = r.stopped;
+  j["simulated_s"] = r.summary["simulated_time_s"];
+  j["breaks"] = r.counters.breaks;
+  j["nonconverged_steps"] = r.counters.nonconverged_steps;
+  j["track_t_x_y"] = track;
+  return j;
+}
+
+std::string circles_script(const std::string& title, const std::vector<json>& rows, double xmax,
+                           const CircleArgs& a) {
+  bool any_unconverged = false;
+  for (const auto& r : rows) any_unconverged = any_unconverged || !r.value("converged", false);
+  std::ostringstream s;
+  s << gp_preamble("circles.png", 1200, 800) << "set title " << gp_quote(title) << "\n"
+    << "set xlabel 'ice thickness h (m)'\n"
+    << "set ylabel 'turning circle diameter D (m)'\n"
+    << "set xrange [0:" << format_number(xmax) << "]\n"
+    << "set yrange [0:*]\n"
+    << "set key top left\n"
+    << "plot 'circles.csv' using 1:($3 == 1 ? $2 : NaN) skip 1 with linespoints pt 7 ps 1.6 lw 2 "
+       "lc rgb '#d62728' title 'levelice: circle fitted to the steady turn', \\\n";
+  if (any_unconverged)
+    s << "     'circles.csv' using 1:($3 == 1 ? NaN : $2) skip 1 with points pt 6 ps 2 lw 2 lc rgb '#d62728' "
+         "title 'levelice: arc shorter than --min-arc-deg', \\\n";
+  s << "     '-' using 1:2 with points pt 3 ps 3.5 lw 2.5 lc rgb 'black' title "
+    << gp_quote("specification: " + format_number(a.spec_diameter) + " m in " + format_number(a.spec_thickness) +
+                " m")
+    << "\n"
+    << format_number(a.spec_thickness) << "," << format_number(a.spec_diameter) << "\ne\n";
+  return s.str();
+}
+
+std::string tracks_script(const std::string& title, const std::vector<json>& rows) {
+  std::ostringstream s;
+  s << gp_preamble("tracks.png", 1200, 1000) << "set title " << gp_quote(title) << "\n"
+    << "set xlabel 'x, east (m)'\n"
+    << "set ylabel 'y, north (m)'\n"
+    << "set size ratio -1\n"
+    << "set key top left\n";
+  int obj = 1;
+  for (const auto& r : rows)
+    if (r["centre_m"].is_array())
+      s << "set object " << obj++ << " circle at " << format_number(r["centre_m"][0].get<double>()) << ","
+        << format_number(r["centre_m"][1].get<double>()) << " size "
+        << format_number(0.5 * r["diameter_m"].get<double>())
+        << " fs empty border lc rgb 'gray50' dt 3 lw 1 front\n";
+  s << "array H[" << rows.size() << "] = [";
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    s << (i ? ", " : "") << format_number(rows[i]["thickness_m"].get<double>());
+  s << "]\n"
+    << "plot for [i=1:" << rows.size() << "] 'tracks.csv' using 3:(abs($1 - H[i]) < 1e-9 ? $4 : NaN) skip 1 "
+       "with lines lw 2 title sprintf('h = %g m', H[i]), \\\n"
+    << "     NaN with lines lc rgb 'gray50' dt 3 title 'fitted circles'\n";
+  return s.str();
+}
+
+int circle_command(const CircleArgs& a) {
+  const std::string default_scene = std::string(LEVELICE_SCENES_DIR) + "/turning.toml";
+  SweepArgs sa = a.sweep;
+  if (std::isfinite(a.rudder_deg)) sa.sets.push_back("controls.rudder_step_deg=" + format_number(a.rudder_deg));
+  const Scenario base = load_sweep_scene(sa, default_scene);
+  if (base.controls.rudder_step_time < 0)
+    throw InputError(base.source, "controls.rudder_step_time",
+                     "the scene has no rudder step (levelice circle needs one, e.g. scenes/turning.toml)");
+  const CircleOptions o = a.opt;
+  require(o.settle_deg >= 0 && o.settle_deg < o.max_turn_deg, "--settle-deg", format_number(o.settle_deg),
+          "must be >= 0 and < --max-turn-deg");
+  require(o.max_time > base.controls.rudder_step_time, "--max-time", format_number(o.max_time),
+          "must be after the rudder step (" + format_number(base.controls.rudder_step_time) + " s)");
+  const std::vector<double> hs = parse_values("--thickness", a.thickness);
+  SweepPlan plan = make_plan("circle", sa, "out/circle");
+  std::vector<Scenario> scenes;
+  for (double h : hs) {
+    Scenario sc = base;
+    apply_overrides(sc, {"ice.thickness=" + format_number(h), "run.duration=" + format_number(o.max_time),
+                         "run.steady_from=0"});
+    scenes.push_back(std::move(sc));
+    plan.points.push_back({point_id(format_number(h)), "h = " + format_number(h) + " m"});
+  }
+  plan.config = sweep_config(sa, base.source);
+  plan.config["thickness_m"] = hs;
+  plan.config["settle_deg"] = o.settle_deg;
+  plan.config["max_turn_deg"] = o.max_turn_deg;
+  plan.config["max_time_s"] = o.max_time;
+  plan.config["min_arc_deg"] = o.min_arc_deg;
+  plan.outputs = {"circles.csv", "tracks.csv", "circles.png", "tracks.png", "circles.gp", "tracks.gp"};
+  plan.compute = [&](std::size_t i) -> std::optional<json> {
+    json j = circle_point(scenes[i], o);
+    if (j.is_null()) return std::nullopt;
+    return j;
+  };
+  const SweepOutcome out = run_sweep(plan);
+
+  std::ostringstream csv, tracks;
+  csv << "thickness_m,diameter_m,converged,arc_deg,fit_rms_m,fit_window_s,mean_speed_mps,mean_yaw_rate_degps,"
+         "drift_deg,ice_resistance_N,end,simulated_s,breaks,nonconverged_steps\n";
+  tracks << "thickness_m,t_s,x_m,y_m\n";
+  std::vector<json> rows;
+  for (std::size_t i = 0; i < hs.size(); ++i) {
+    if (!out.results[i]) continue;
+    const json& r = *out.results[i];
+    rows.push_back(r);
+    const json& w = r["fit_window_s"];
+    csv << format_number(hs[i]) << "," << csv_number(r["diameter_m"]) << "," << (r["converged"].get<bool>() ? 1 : 0)
+        << "," << csv_number(r["arc_deg"]) << "," << csv_number(r["fit_rms_m"]) << ","
+        << (w.is_array() ? csv_number(w[0]) + ":" + csv_number(w[1]) : std::string("nan")) << ","
+        << csv_number(r["mean_speed_mps"]) << "," << csv_number(r["mean_yaw_rate_degps"]) << ","
+        << csv_number(r["drift_deg"]) << "," << csv_number(r["ice_resistance_N"]) << ","
+        << r["end"].get<std::string>() << "," << csv_number(r["simulated_s"]) << "," << r["breaks"].get<long>()
+        << "," << r["nonconverged_steps"].get<long>() << "\n";
+    for (const auto& p : r["track_t_x_y"])
+      tracks << format_number(hs[i]) << "," << csv_number(p[0]) << "," << csv_number(p[1]) << ","
+             << csv_number(p[2]) << "\n";
+  }
+  write_file_atomic(plan.dir / "circles.csv", csv.str());
+  write_file_atomic(plan.dir / "tracks.csv", tracks.str());
+  std::vector<std::string> wrote = {"circles.csv", "tracks.csv"};
+  if (!a.sweep.no_plot && !rows.empty()) {
+    const double hmax = std::max(hs.back(), a.spec_thickness);
+    const double xmax = std::ceil((hmax + 0.1) * 10 - 1e-9) / 10;
+    const std::string what = base.ship.name + ", rudders " +
+                             format_number(std::round(base.controls.rudder_step_angle / kDeg * 100) / 100) +
+                             "° from " + format_number(base.controls.rudder_step_time) + " s" +
+                             (out.complete ? "" : " — INCOMPLETE");
+    run_gnuplot(plan.dir, "circles.gp", circles_script("Turning circle diameter in level ice: " + what, rows, xmax, a),
+                {"circles.png"});
+    run_gnuplot(plan.dir, "tracks.gp", tracks_script("Tracks seen from above: " + what, rows), {"tracks.png"});
+    wrote.push_back("circles.png");
+    wrote.push_back("tracks.png");
+  }
+  finish_sweep(plan, out);
+  return report_sweep(plan, out, wrote);
+}
+
+}  // namespace
+
+void add_circle_command(CLI::App& app, Commands& cmds) {
+  auto a = std::make_shared<CircleArgs>();
+  auto* c = app.add_subcommand(
+      "circle", "turning circle diameter per ice thickness; writes DIR/circles.csv, DIR/circles.png, DIR/tracks.png");
+  c->footer(
+      "Each thickness runs the scene (default: scenes/turning.toml, rudders to 45 deg at 100 s) until the\n"
+      "ship's bow comes back within one beam of the track it left at least 2 Lpp earlier (it re-enters its\n"
+      "own channel), or it has turned --max-turn-deg since the rudder step, or --max-time.  The track of the\n"
+      "centre of gravity from the moment the heading has turned --settle-deg until that end is fitted with\n"
+      "a least-squares circle; its diameter is the turning circle diameter.  converged = 0 when the fitted\n"
+      "arc is shorter than --min-arc-deg or the run stopped on numerical trouble.");
+  add_sweep_options(c, a->sweep, "out/circle", "scene file with a rudder step (default: scenes/turning.toml)");
+  c->add_option("--thickness", a->thickness, "ice thicknesses, m: FROM:TO:STEP (e.g. 0.3:1.0:0.1) or A,B,C")
+      ->required();
+  c->add_option("--rudder", a->rudder_deg, "rudder angle after the step, deg (default: the scene's; + turns to port)");
+  c->add_option("--settle-deg", a->opt.settle_deg, "heading change after the rudder step where the fit starts, deg (default 90)");
+  c->add_option("--max-turn-deg", a->opt.max_turn_deg, "heading change that ends the run, deg (default 360)");
+  c->add_option("--min-arc-deg", a->opt.min_arc_deg, "shortest fitted arc for converged = 1, deg (default 90)");
+  c->add_option("--max-time", a->opt.max_time, "longest run, s (default 2400)");
+  c->add_option("--spec-thickness", a->spec_thickness, "thickness of the marked specification, m (default 0.5)");
+  c->add_option("--spec-diameter", a->spec_diameter, "diameter of the marked specification, m (default 500)");
+  cmds.push_back({c, [a] { return circle_command(*a); }});
+}
+
+}  // namespace levelice::cli

@@ -1,0 +1,208 @@
+// levelice hv [SCENE] --thickness FROM:TO:STEP [--jobs N] [--resume] --out DIR
+//
+// The h-v curve: one run of the scene per ice thickness (the scene's
+// controls, full propulsion in scenes/transit.toml), each until its speed is
+// steady (SteadySpeedDetector: mean surge speeds of consecutive windows agree
+// to a tolerance) or a maximum time.  Writes DIR/hv.csv, DIR/lindqvist_hv.csv
+// (Lindqvist's static curve, the speed where Tnet(u) = R(h, u)) and DIR/hv.png.
+#include "analysis.hpp"
+#include "commands.hpp"
+#include "plot.hpp"
+#include "run_job.hpp"
+#include "sweep_cli.hpp"
+
+#include "levelice/engine/recorder.hpp"
+#include "levelice/error.hpp"
+#include "levelice/scenes/loader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+namespace levelice::cli {
+
+namespace {
+
+constexpr double kKnot = 1852.0 / 3600.0;  // m/s per knot
+
+struct HvArgs {
+  SweepArgs sweep;
+  std::string thickness;
+  SteadySpeedOptions steady;
+  double spec_thickness = 1.0, spec_speed_kn = 3.0, capability = 1.2;
+};
+
+json hv_point(const Scenario& sc, const SteadySpeedOptions& opt) {
+  SteadySpeedDetector det(opt, sc.stepper.dt);
+  RunRequest req;
+  req.until = [&det](const ShipSimulation& sim) {
+    const KinematicState& s = sim.state();
+    const ForceBuffers& f = sim.forces();
+    return det.add(sim.time(), s.nu(0), s.nu(1), s.nu(2), -f.ice()(0), -f.ice_breaking(0), f.propeller(0));
+  };
+  const RunOutcome r = run_scenario(sc, req);
+  if (r.exit_code == kInterrupted) return nullptr;
+  const SpanSums w = det.steady_window();
+  const double n = std::max<double>(1.0, static_cast<double>(w.n));
+  const double u = w.u / n, ice = w.ice / n;
+  json j;
+  j["thickness_m"] = sc.ice.thickness;
+  j["speed_mps"] = finite_or_null(u);
+  j["speed_kn"] = finite_or_null(u / kKnot);
+  j["ice_resistance_N"] = finite_or_null(ice);
+  j["ice_resistance_std_N"] = finite_or_null(std::sqrt(std::max(0.0, w.ice_sq / n - ice * ice)));
+  j["breaking_resistance_N"] = finite_or_null(w.breaking / n);
+  j["net_thrust_N"] = finite_or_null(w.tnet / n);
+  j["steady_window_s"] = {w.t0, w.t1};
+  j["steady"] = det.steady();
+  j["complete"] = r.exit_code == kOk;
+  j["converged"] = det.steady() && r.exit_code == kOk;
+  if (r.exit_code != kOk) j["stopped"] = r.stopped;
+  j["simulated_s"] = r.summary["simulated_time_s"];
+  j["breaks"] = r.counters.breaks;
+  j["nonconverged_steps"] = r.counters.nonconverged_steps;
+  j["lindqvist_speed_mps"] = lindqvist_speed(sc, sc.ice.thickness);
+  j["window_means_mps"] = det.window_means();
+  return j;
+}
+
+std::string hv_script(const std::string& title, const std::vector<json>& rows, double xmax,
+                      const HvArgs& a) {
+  bool any_unsteady = false;
+  for (const auto& r : rows) any_unsteady = any_unsteady || !r.value("converged", false);
+  std::ostringstream s;
+  s << gp_preamble("hv.png", 1200, 800)
+    << "set title " << gp_quote(title) << "\n"
+    << "set xlabel 'ice thickness h (m)'\n"
+    << "set ylabel 'steady ship speed (kn)'\n"
+    << "set y2label 'steady ship speed (m/s)'\n"
+    << "set ytics nomirror\n"
+    << "set y2tics 0.5 format '%.1f'\n"
+    << "set link y2 via y*1852.0/3600.0 inverse y*3600.0/1852.0\n"
+    << "set xrange [0:" << format_number(xmax) << "]\n"
+    << "set yrange [0:*]\n"
+    << "set key bottom left\n";
+  if (a.capability > 0)
+    s << "set arrow from " << format_number(a.capability) << ", graph 0 to " << format_number(a.capability)
+      << ", graph 1 nohead dt 2 lc rgb 'gray40'\n"
+      << "set label 'stated icebreaking capability " << format_number(a.capability) << " m' at "
+      << format_number(a.capability) << ", graph 0.97 right rotate by 90 offset -1,0 tc rgb 'gray30'\n";
+  s << "plot 'lindqvist_hv.csv' using 1:3 skip 1 with lines lw 2.5 lc rgb '#1f77b4' "
+       "title 'Lindqvist (1989), static: T_{net}(u) = R(h, u)', \\\n"
+    << "     'hv.csv' using 1:($6 == 1 ? $3 : NaN) skip 1 with linespoints pt 7 ps 1.6 lw 2 lc rgb '#d62728' "
+       "title 'levelice: steady speed in the simulation', \\\n";
+  if (any_unsteady)
+    s << "     'hv.csv' using 1:($6 == 1 ? NaN : $3) skip 1 with points pt 6 ps 2 lw 2 lc rgb '#d62728' "
+         "title 'levelice: not steady by --max-time (last windows)', \\\n";
+  s << "     '-' using 1:2 with points pt 3 ps 3.5 lw 2.5 lc rgb 'black' title "
+    << gp_quote("specification: " + format_number(a.spec_speed_kn) + " kn in " +
+                format_number(a.spec_thickness) + " m")
+    << "\n"
+    << format_number(a.spec_thickness) << "," << format_number(a.spec_speed_kn) << "\ne\n";
+  return s.str();
+}
+
+int hv_command(const HvArgs& a) {
+  const Scenario base = load_sweep_scene(a.sweep, default_scene_path());
+  const std::vector<double> hs = parse_values("--thickness", a.thickness);
+  SweepPlan plan = make_plan("hv", a.sweep, "out/hv");
+  const SteadySpeedOptions opt = a.steady;
+  { const SteadySpeedDetector check(opt, base.stepper.dt); }  // validates the options before any run
+
+  std::vector<Scenario> scenes;
+  for (double h : hs) {
+    Scenario sc = base;
+    apply_overrides(sc, {"ice.thickness=" + format_number(h), "run.duration=" + format_number(opt.max_time),
+                         "run.steady_from=0"});
+    scenes.push_back(std::move(sc));
+    plan.points.push_back({point_id(format_number(h)), "h = " + format_number(h) + " m"});
+  }
+  plan.config = sweep_config(a.sweep, base.source);
+  plan.config["thickness_m"] = hs;
+  plan.config["window_s"] = opt.window;
+  plan.config["tolerance_mps"] = opt.tolerance;
+  plan.config["windows"] = opt.windows;
+  plan.config["max_time_s"] = opt.max_time;
+  plan.outputs = {"hv.csv", "lindqvist_hv.csv", "hv.png", "hv.gp"};
+  plan.compute = [&](std::size_t i) -> std::optional<json> {
+    json j = hv_point(scenes[i], opt);
+    if (j.is_null()) return std::nullopt;
+    return j;
+  };
+  const SweepOutcome out = run_sweep(plan);
+
+  // the table, in thickness order
+  std::ostringstream csv;
+  csv << "thickness_m,speed_mps,speed_kn,ice_resistance_N,steady_window_s,converged,"
+         "lindqvist_speed_mps,lindqvist_speed_kn,ice_resistance_std_N,breaking_resistance_N,net_thrust_N,"
+         "simulated_s,breaks,nonconverged_steps\n";
+  std::vector<json> rows;
+  for (std::size_t i = 0; i < hs.size(); ++i) {
+    if (!out.results[i]) continue;
+    const json& r = *out.results[i];
+    rows.push_back(r);
+    const double lq = r["lindqvist_speed_mps"].get<double>();
+    csv << format_number(hs[i]) << "," << csv_number(r["speed_mps"]) << "," << csv_number(r["speed_kn"]) << ","
+        << csv_number(r["ice_resistance_N"]) << "," << csv_number(r["steady_window_s"][0]) << ":"
+        << csv_number(r["steady_window_s"][1]) << "," << (r["converged"].get<bool>() ? 1 : 0) << ","
+        << csv_number(lq) << "," << csv_number(lq / kKnot) << "," << csv_number(r["ice_resistance_std_N"]) << ","
+        << csv_number(r["breaking_resistance_N"]) << "," << csv_number(r["net_thrust_N"]) << ","
+        << csv_number(r["simulated_s"]) << "," << r["breaks"].get<long>() << ","
+        << r["nonconverged_steps"].get<long>() << "\n";
+  }
+  write_file_atomic(plan.dir / "hv.csv", csv.str());
+
+  // Lindqvist's static curve, finely sampled over the plotted range
+  const double hmax = std::max({hs.empty() ? 1.4 : hs.back(), a.spec_thickness, a.capability});
+  const double xmax = std::ceil((hmax + 0.1) * 10 - 1e-9) / 10;
+  std::ostringstream lq;
+  lq << "thickness_m,speed_mps,speed_kn\n";
+  for (int k = 1; k * 0.01 <= xmax + 1e-9; ++k) {
+    const double h = k * 0.01;
+    const double u = lindqvist_speed(base, h);
+    lq << format_number(h) << "," << format_number(u) << "," << format_number(u / kKnot) << "\n";
+  }
+  write_file_atomic(plan.dir / "lindqvist_hv.csv", lq.str());
+
+  std::vector<std::string> wrote = {"hv.csv", "lindqvist_hv.csv"};
+  if (!a.sweep.no_plot && !rows.empty()) {
+    const std::string title = "h–v curve of " + base.ship.name + " (" + base.name + ", propulsion " +
+                              format_number(base.controls.propulsion) + ")" + (out.complete ? "" : " — INCOMPLETE");
+    run_gnuplot(plan.dir, "hv.gp", hv_script(title, rows, xmax, a), {"hv.png"});
+    wrote.push_back("hv.png");
+  }
+  finish_sweep(plan, out);
+  return report_sweep(plan, out, wrote);
+}
+
+}  // namespace
+
+void add_hv_command(CLI::App& app, Commands& cmds) {
+  auto a = std::make_shared<HvArgs>();
+  auto* c = app.add_subcommand(
+      "hv",
+      "h-v curve: steady speed per ice thickness; writes DIR/hv.csv, DIR/lindqvist_hv.csv, DIR/hv.png");
+  c->footer(
+      "Each thickness runs the scene (default: the transit, full propulsion) until its speed is steady:\n"
+      "the run is cut into windows of --window s, and it is steady once the mean surge speeds of the last\n"
+      "--windows windows each differ from the previous one by less than --tolerance m/s; the steady speed\n"
+      "and ice resistance are the means over those windows.  A run not steady by --max-time is kept with\n"
+      "converged = 0 (its last windows).  The scene's run.duration and run.steady_from are not used.\n"
+      "Lindqvist's static curve is the speed where Tnet(u) = R(h, u) (Eq. 16 and Lindqvist 1989).");
+  add_sweep_options(c, a->sweep, "out/hv", "scene file (default: scenes/transit.toml)");
+  c->add_option("--thickness", a->thickness, "ice thicknesses, m: FROM:TO:STEP (e.g. 0.2:1.4:0.1) or A,B,C")
+      ->required();
+  c->add_option("--window", a->steady.window, "steady-speed window, s (default 20)");
+  c->add_option("--tolerance", a->steady.tolerance,
+                "largest change of the window mean speed between windows when steady, m/s (default 0.02)");
+  c->add_option("--windows", a->steady.windows, "consecutive windows that must agree (default 3)");
+  c->add_option("--max-time", a->steady.max_time, "longest run, s (default 600)");
+  c->add_option("--spec-thickness", a->spec_thickness, "thickness of the marked specification point, m (default 1.0)");
+  c->add_option("--spec-speed-kn", a->spec_speed_kn, "speed of the marked specification point, kn (default 3.0)");
+  c->add_option("--capability", a->capability,
+                "stated icebreaking capability marked on the plot, m (default 1.2; 0: none)");
+  cmds.push_back({c, [a] { return hv_command(*a); }});
+}
+
+}  // namespace levelice::cli

@@ -1,0 +1,322 @@
+#include "sweep.hpp"
+
+#include "levelice/engine/recorder.hpp"
+#include "levelice/error.hpp"
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+#include <sys/prctl.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace levelice::cli {
+
+int default_jobs() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n == 0 ? 1 : static_cast<int>(n);
+}
+
+std::vector<std::string> split_list(const std::string& option, const std::string& text) {
+  std::vector<std::string> out;
+  std::string item;
+  std::stringstream ss(text);
+  while (std::getline(ss, item, ',')) {
+    const auto b = item.find_first_not_of(" \t");
+    const auto e = item.find_last_not_of(" \t");
+    if (b == std::string::npos) throw InputError(option, text, "empty item in the list (expected e.g. 0.3,0.5,0.7)");
+    out.push_back(item.substr(b, e - b + 1));
+  }
+  if (out.empty() || (!text.empty() && text.back() == ','))
+    throw InputError(option, text, "empty item in the list (expected e.g. 0.3,0.5,0.7)");
+  return out;
+}
+
+namespace {
+
+double parse_number(const std::string& option, const std::string& whole, const std::string& s) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v))
+    throw InputError(option, whole, "'" + s + "' is not a number (expected FROM:TO:STEP, A,B,C or one value)");
+  return v;
+}
+
+double round12(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return std::strtod(buf, nullptr);
+}
+
+}  // namespace
+
+std::vector<double> parse_values(const std::string& option, const std::string& text) {
+  constexpr std::size_t kMax = 10000;
+  std::vector<double> out;
+  if (text.find(':') != std::string::npos) {
+    std::vector<std::string> parts;
+    std::string p;
+    std::stringstream ss(text);
+    while (std::getline(ss, p, ':')) parts.push_back(p);
+    if (parts.size() != 3 || text.back() == ':')
+      throw InputError(option, text, "expected FROM:TO:STEP, e.g. 0.2:1.4:0.1");
+    const double from = parse_number(option, text, parts[0]);
+    const double to = parse_number(option, text, parts[1]);
+    const double step = parse_number(option, text, parts[2]);
+    if (!(step > 0)) throw InputError(option, text, "STEP must be > 0");
+    if (to < from) throw InputError(option, text, "TO must be >= FROM");
+    const double n = std::floor((to - from) / step + 1e-9) + 1;
+    if (n > static_cast<double>(kMax)) throw InputError(option, text, "more than 10000 values");
+    for (long i = 0; i < static_cast<long>(n); ++i) out.push_back(round12(from + static_cast<double>(i) * step));
+    return out;
+  }
+  for (const auto& s : split_list(option, text)) out.push_back(round12(parse_number(option, text, s)));
+  if (out.size() > kMax) throw InputError(option, text, "more than 10000 values");
+  return out;
+}
+
+std::string point_id(const std::string& value_text) {
+  std::string id;
+  for (char c : value_text) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                    c == '.' || c == '+' || c == '-';
+    id += ok ? c : '_';
+  }
+  if (id.empty() || id[0] == '.') id = "_" + id;
+  return id;
+}
+
+std::string file_hash(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return "";
+  std::uint64_t h = 14695981039346656037ull;
+  char buf[4096];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buf[i]);
+      h *= 1099511628211ull;
+    }
+    if (!in) break;
+  }
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+
+namespace {
+
+std::optional<json> read_json(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return std::nullopt;
+  try {
+    return json::parse(in);
+  } catch (const json::exception&) {
+    return std::nullopt;
+  }
+}
+
+fs::path point_file(const SweepPlan& plan, std::size_t i) {
+  return plan.dir / "points" / (plan.points[i].id + ".json");
+}
+
+/// The worker process: computes one point, writes its file, exits.  Never returns.
+[[noreturn]] void worker(const SweepPlan& plan, std::size_t i, pid_t parent) {
+  // a parent killed outright takes its workers with it (they stop cleanly)
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() != parent) _exit(kInterrupted);
+  int code = kOk;
+  try {
+    const std::optional<json> r = plan.compute(i);
+    if (!r || stop_requested()) _exit(kInterrupted);
+    json j;
+    j["point"] = plan.points[i].id;
+    j["result"] = *r;
+    write_file_atomic(point_file(plan, i), j.dump(1) + "\n");
+  } catch (const InputError& e) {
+    std::cerr << "\nlevelice: " << plan.points[i].label << ": " << e.what() << "\n";
+    code = kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "\nlevelice: " << plan.points[i].label << ": " << e.what() << "\n";
+    code = kIo;
+  }
+  _exit(code);
+}
+
+class ProgressBar {
+ public:
+  ProgressBar(std::string name, std::size_t total) : name_(std::move(name)), total_(total), on_(isatty(2) != 0) {}
+  void show(std::size_t done, std::size_t running, double wall) {
+    if (!on_) return;
+    constexpr int kWidth = 30;
+    const int fill = total_ ? static_cast<int>(kWidth * done / total_) : kWidth;
+    std::fprintf(stderr, "\r%s: [%.*s%*s] %zu/%zu points, %zu running, %.0f s  ", name_.c_str(), fill,
+                 "##############################", kWidth - fill, "", done, total_, running, wall);
+  }
+  void clear() {
+    if (on_) std::fprintf(stderr, "\r%*s\r", 79, "");
+  }
+
+ private:
+  std::string name_;
+  std::size_t total_;
+  bool on_;
+};
+
+}  // namespace
+
+SweepOutcome run_sweep(const SweepPlan& plan) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const fs::path& dir = plan.dir;
+  {
+    std::set<std::string> ids;
+    for (const auto& p : plan.points)
+      if (!ids.insert(p.id).second) throw InputError("command line", p.label, "the same point is given twice");
+  }
+  require(plan.jobs >= 1, "--jobs", std::to_string(plan.jobs), "must be >= 1");
+
+  // an existing sweep: continued (--resume), replaced (--force) or refused
+  std::vector<std::string> present;
+  for (const auto& r : plan.outputs)
+    if (fs::exists(dir / r)) present.push_back(r);
+  for (const char* r : {"sweep.json", "INCOMPLETE"})
+    if (fs::exists(dir / r)) present.push_back(r);
+  if (fs::is_directory(dir / "points") && !fs::is_empty(dir / "points")) present.push_back("points/");
+  if (plan.resume && fs::exists(dir / "sweep.json")) {
+    const auto old = read_json(dir / "sweep.json");
+    if (!old || !old->contains("config"))
+      throw InputError("--resume", (dir / "sweep.json").string(), "is not a sweep description; use --force to start again");
+    if ((*old).value("command", "") != plan.command || (*old)["config"] != plan.config)
+      throw InputError("--resume", (dir / "sweep.json").string(),
+                       "describes a different sweep (command, scene, options or points differ); "
+                       "rerun with the same options, or use --force to start again");
+  } else if (!plan.resume && !present.empty()) {
+    std::string list;
+    for (const auto& p : present) list += (list.empty() ? "" : ", ") + p;
+    if (!plan.force)
+      throw InputError("--out", dir.string(), "already holds a sweep (" + list +
+                                                  "); use --resume to continue it or --force to replace it");
+    for (const auto& r : plan.outputs) fs::remove(dir / r);
+    fs::remove(dir / "sweep.json");
+    fs::remove(dir / "INCOMPLETE");
+    fs::remove_all(dir / "points");
+  }
+  fs::create_directories(dir / "points");
+
+  SweepOutcome out;
+  out.results.resize(plan.points.size());
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < plan.points.size(); ++i) {
+    const fs::path f = point_file(plan, i);
+    fs::remove(f.string() + ".partial");
+    if (plan.resume) {
+      const auto j = read_json(f);
+      if (j && j->value("point", "") == plan.points[i].id && j->contains("result")) {
+        out.results[i] = (*j)["result"];
+        ++out.reused;
+        continue;
+      }
+      fs::remove(f);  // unreadable or foreign: computed again
+    }
+    todo.push_back(i);
+  }
+  finish_sweep(plan, out);  // sweep.json "complete": false and INCOMPLETE until the end
+
+  ProgressBar bar(plan.command, plan.points.size());
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0;
+  bool forwarded = false;
+  const pid_t self = getpid();
+  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
+  auto done = [&] { return out.reused + out.computed + out.failed; };
+  bar.show(done(), 0, 0);
+  while ((next < todo.size() && !stop_requested()) || !running.empty()) {
+    while (!stop_requested() && next < todo.size() && running.size() < static_cast<std::size_t>(plan.jobs)) {
+      std::fflush(stdout);
+      std::fflush(stderr);
+      const pid_t pid = fork();
+      if (pid < 0) throw IoError(std::string("cannot start a worker process: ") + std::strerror(errno));
+      if (pid == 0) worker(plan, todo[next], self);
+      running[pid] = todo[next++];
+    }
+    if (stop_requested() && !forwarded) {
+      // a signal sent to this process alone (a terminal's ^C reaches them all)
+      for (const auto& [pid, i] : running) kill(pid, SIGTERM);
+      forwarded = true;
+    }
+    int status = 0;
+    const pid_t p = waitpid(-1, &status, WNOHANG);
+    if (p == 0 || (p < 0 && errno == EINTR)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      bar.show(done(), running.size(), wall());
+      continue;
+    }
+    if (p < 0) throw IoError(std::string("waiting for worker processes: ") + std::strerror(errno));
+    const auto it = running.find(p);
+    if (it == running.end()) continue;
+    const std::size_t i = it->second;
+    running.erase(it);
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == kOk;
+    const bool stopped = (WIFEXITED(status) && WEXITSTATUS(status) == kInterrupted) ||
+                         (WIFSIGNALED(status) && stop_requested());
+    if (ok) {
+      const auto j = read_json(point_file(plan, i));
+      if (j && j->contains("result")) {
+        out.results[i] = (*j)["result"];
+        ++out.computed;
+      } else {
+        ++out.failed;
+      }
+    } else if (!stopped) {
+      ++out.failed;
+      bar.clear();
+      std::cerr << "levelice: " << plan.command << ": " << plan.points[i].label << " failed ("
+                << (WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
+                                      : "signal " + std::to_string(WTERMSIG(status)))
+                << ")\n";
+    }
+    bar.show(done(), running.size(), wall());
+  }
+  bar.clear();
+  out.interrupted = stop_requested();
+  out.complete = true;
+  for (const auto& r : out.results) out.complete = out.complete && r.has_value();
+  out.wall_s = wall();
+  return out;
+}
+
+void finish_sweep(const SweepPlan& plan, const SweepOutcome& out) {
+  json j;
+  j["command"] = plan.command;
+  j["config"] = plan.config;
+  json ids = json::array();
+  json missing = json::array();
+  for (std::size_t i = 0; i < plan.points.size(); ++i) {
+    ids.push_back(plan.points[i].id);
+    if (i >= out.results.size() || !out.results[i]) missing.push_back(plan.points[i].id);
+  }
+  const bool complete = missing.empty() && out.complete;
+  j["points"] = ids;
+  j["complete"] = complete;
+  j["missing"] = missing;
+  write_file_atomic(plan.dir / "sweep.json", j.dump(2) + "\n");
+  if (complete) {
+    fs::remove(plan.dir / "INCOMPLETE");
+  } else {
+    std::string text = "This sweep is not complete; continue it with the same command and --resume.\nmissing points:";
+    for (const auto& m : missing) text += " " + m.get<std::string>();
+    write_file_atomic(plan.dir / "INCOMPLETE", text + "\n");
+  }
+}
+
+}  // namespace levelice::cli
