@@ -1,0 +1,331 @@
+// Sweeps end to end through the `levelice` binary: interrupted and resumed
+// sweeps end with the same files as uninterrupted ones, whatever --jobs;
+// only the missing points are computed; bad resumes are refused; plots.
+// Runs are a few simulated seconds (--max-time, --set run.duration).
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdlib>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kBin = std::string(LEVELICE_BINARY_DIR) + "/bin/levelice";
+const std::string kScenes = std::string(LEVELICE_SOURCE_DIR) + "/scenes";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("levelice_sweep_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+std::vector<std::string> words(const std::string& s) {
+  std::vector<std::string> w;
+  std::stringstream ss(s);
+  std::string x;
+  while (ss >> x) w.push_back(x);
+  return w;
+}
+
+/// Starts the binary with `args`, stdout/stderr to files beside `log`.
+pid_t spawn(const std::string& args, const fs::path& log) {
+  const std::vector<std::string> a = words(args);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int out = open((log.string() + ".out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = open((log.string() + ".err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(out, 1);
+    dup2(err, 2);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(kBin.c_str()));
+    for (const auto& s : a) argv.push_back(const_cast<char*>(s.c_str()));
+    argv.push_back(nullptr);
+    execv(kBin.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+Result finish(pid_t pid, const fs::path& log) {
+  int st = 0;
+  waitpid(pid, &st, 0);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st), slurp(log.string() + ".out"),
+          slurp(log.string() + ".err")};
+}
+
+Result run(const std::string& args, const std::string& name) {
+  const fs::path log = fs::temp_directory_path() / ("levelice_sweep_log_" + name);
+  return finish(spawn(args, log), log);
+}
+
+std::vector<std::string> point_files(const fs::path& dir) {
+  std::vector<std::string> v;
+  if (!fs::is_directory(dir / "points")) return v;
+  for (const auto& e : fs::directory_iterator(dir / "points"))
+    if (e.path().extension() == ".json") v.push_back(e.path().filename().string());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+/// Starts a sweep, waits until `n` points are done, then sends `sig` to the
+/// sweep's process alone (not its workers) and waits for it to end.
+Result interrupt_after(const std::string& args, std::size_t n, int sig, const std::string& name) {
+  const fs::path log = fs::temp_directory_path() / ("levelice_sweep_log_" + name);
+  const pid_t pid = spawn(args, log);
+  const auto t0 = std::chrono::steady_clock::now();
+  const fs::path dir = words(args).back();
+  while (point_files(dir).size() < n && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(300))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, sig);
+  return finish(pid, log);
+}
+
+/// "(N computed, M reused)" as the sweep reports it.
+std::string counts(std::size_t computed, std::size_t reused) {
+  std::ostringstream s;
+  s << "(" << computed << " computed, " << reused << " reused)";
+  return s.str();
+}
+
+/// Every file of a sweep folder (points included), by relative path.
+std::map<std::string, std::string> tree(const fs::path& dir) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) m[fs::relative(e.path(), dir).string()] = slurp(e.path());
+  return m;
+}
+
+// 4 points of 2 s each: the window rule cannot fire in 2 s (converged = 0), so
+// every point runs exactly --max-time
+const std::string kHv = "hv " + kScenes + "/transit.toml --thickness 0.3:0.6:0.1 --window 0.5 --windows 3 "
+                        "--tolerance 1e-9 --max-time 2 --no-plot ";
+}  // namespace
+
+TEST_CASE("an interrupted hv sweep resumes with only the missing points and ends as an uninterrupted one",
+          "[sweep][resume]") {
+  // the uninterrupted sweep, once for all sections (Catch reruns the case per section)
+  static bool have_whole = false;
+  const fs::path whole = fs::temp_directory_path() / "levelice_sweep_hv_whole";
+  const fs::path cut = fresh_dir("hv_cut"), killed = fresh_dir("hv_killed");
+  Result r{0, "4/4 points (4 computed, 0 reused)", ""};
+  if (!have_whole) {
+    fs::remove_all(whole);
+    r = run(kHv + "--jobs 2 --out " + whole.string(), "whole");
+    REQUIRE(r.code == 0);
+    have_whole = true;
+  }
+  CHECK(r.out.find("4/4 points (4 computed, 0 reused)") != std::string::npos);
+  CHECK_FALSE(fs::exists(whole / "INCOMPLETE"));
+  CHECK(slurp(whole / "sweep.json").find("\"complete\": true") != std::string::npos);
+  // the table: one row per thickness, in order, 2 s simulated each
+  {
+    std::stringstream csv(slurp(whole / "hv.csv"));
+    std::string line;
+    std::getline(csv, line);
+    CHECK(line.rfind("thickness_m,speed_mps,speed_kn,ice_resistance_N,steady_window_s,converged", 0) == 0);
+    std::vector<std::string> first;
+    while (std::getline(csv, line)) first.push_back(line.substr(0, line.find(',')));
+    CHECK(first == std::vector<std::string>{"0.3", "0.4", "0.5", "0.6"});
+  }
+
+  SECTION("SIGINT to the sweep: finished points kept, output marked incomplete, --resume completes it") {
+    r = interrupt_after(kHv + "--jobs 1 --out " + cut.string(), 2, SIGINT, "cut");
+    CHECK(r.code == 130);
+    const std::vector<std::string> kept = point_files(cut);
+    REQUIRE(kept.size() >= 2);
+    REQUIRE(kept.size() < 4);
+    CHECK(fs::exists(cut / "INCOMPLETE"));
+    CHECK(slurp(cut / "sweep.json").find("\"complete\": false") != std::string::npos);
+    CHECK(r.err.find("--resume") != std::string::npos);
+    // no partial files left behind
+    for (const auto& e : fs::recursive_directory_iterator(cut))
+      CHECK(e.path().extension() != ".partial");
+    std::map<std::string, fs::file_time_type> before;
+    for (const auto& k : kept) before[k] = fs::last_write_time(cut / "points" / k);
+    // without --resume the folder is refused
+    r = run(kHv + "--jobs 2 --out " + cut.string(), "cut_refused");
+    CHECK(r.code == 1);
+    CHECK(r.err.find("--resume") != std::string::npos);
+    r = run(kHv + "--jobs 2 --resume --out " + cut.string(), "cut_resume");
+    REQUIRE(r.code == 0);
+    CHECK(r.out.find("4/4 points " + counts(4 - kept.size(), kept.size())) != std::string::npos);
+    for (const auto& [k, t] : before) CHECK(fs::last_write_time(cut / "points" / k) == t);  // not recomputed
+    CHECK_FALSE(fs::exists(cut / "INCOMPLETE"));
+    CHECK(tree(cut) == tree(whole));
+  }
+
+  SECTION("SIGKILL to the sweep: its workers stop too, --resume completes it") {
+    r = interrupt_after(kHv + "--jobs 2 --out " + killed.string(), 1, SIGKILL, "killed");
+    CHECK(r.code == 128 + SIGKILL);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));   // orphaned workers got SIGTERM and stop
+    const std::vector<std::string> kept = point_files(killed);
+    CHECK(kept.size() < 4);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    CHECK(point_files(killed) == kept);   // nothing wrote after its parent died
+    r = run(kHv + "--jobs 1 --resume --out " + killed.string(), "killed_resume");
+    REQUIRE(r.code == 0);
+    CHECK(r.out.find(counts(4 - kept.size(), kept.size())) != std::string::npos);
+    CHECK(tree(killed) == tree(whole));
+  }
+
+  SECTION("--jobs 1 writes the same files as --jobs 2") {
+    const fs::path one = fresh_dir("hv_one");
+    REQUIRE(run(kHv + "--jobs 1 --out " + one.string(), "one").code == 0);
+    CHECK(tree(one) == tree(whole));
+  }
+
+  SECTION("--resume with other options is refused; --force starts again") {
+    const fs::path other = fresh_dir("hv_other");
+    fs::copy(whole, other, fs::copy_options::recursive);
+    r = run("hv " + kScenes + "/transit.toml --thickness 0.3:0.7:0.1 --window 0.5 --windows 3 --tolerance 1e-9 "
+            "--max-time 2 --no-plot --resume --out " + other.string(), "other");
+    CHECK(r.code == 1);
+    CHECK(r.err.find("different sweep") != std::string::npos);
+    r = run(kHv + "--jobs 2 --force --out " + other.string(), "force");
+    CHECK(r.code == 0);
+    CHECK(r.out.find("(4 computed, 0 reused)") != std::string::npos);
+    CHECK(tree(other) == tree(whole));
+  }
+}
+
+TEST_CASE("levelice sweep runs each value as levelice run would", "[sweep][key]") {
+  const fs::path d = fresh_dir("key"), single = fresh_dir("key_run");
+  const std::string common = kScenes + "/towed.toml --set run.duration=2 --set run.steady_from=0.5";
+  Result r = run("sweep " + common + " --key ice_sheet.node_spacing --values 0.4,0.2 --no-plot --out " + d.string(),
+                 "key");
+  REQUIRE(r.code == 0);
+  r = run("run " + common + " --set ice_sheet.node_spacing=0.2 --out " + single.string(), "key_run");
+  REQUIRE(r.code == 0);
+  // the sweep's 0.2 point holds the run's summary, wall time aside
+  std::string summary = slurp(single / "summary.json");
+  const std::string point = slurp(d / "points" / "0.2.json");
+  for (const char* k : {"\"ice_resistance_N\"", "\"breaks\"", "\"ice_nodes\""}) {
+    const auto a = summary.find(k), b = point.find(k);
+    REQUIRE(a != std::string::npos);
+    REQUIRE(b != std::string::npos);
+    CHECK(summary.substr(a, summary.find(',', a) - a) == point.substr(b, point.find(',', b) - b));
+  }
+  CHECK(point.find("wall_time_s") == std::string::npos);
+  std::stringstream csv(slurp(d / "sweep.csv"));
+  std::string line;
+  std::getline(csv, line);
+  CHECK(line.rfind("ice_sheet.node_spacing,ice_resistance_N,", 0) == 0);
+  std::getline(csv, line);
+  CHECK(line.rfind("0.4,", 0) == 0);
+  std::getline(csv, line);
+  CHECK(line.rfind("0.2,", 0) == 0);
+  // bad keys and values name the option and the key
+  r = run("sweep " + common + " --key ice.thicknes --values 0.4 --no-plot --out " + d.string() + "_bad", "key_bad");
+  CHECK(r.code == 1);
+  CHECK(r.err.find("ice.thicknes") != std::string::npos);
+  r = run("sweep " + common + " --preset nope --out " + d.string() + "_bad", "key_bad2");
+  CHECK(r.code == 1);
+  CHECK(r.err.find("delta, cf") != std::string::npos);
+}
+
+TEST_CASE("levelice circle fits the steady part of a turn", "[sweep][circle]") {
+  // rudders to 45 deg at 1 s, fit from 3 degrees of heading change to 10 s:
+  // a short arc (converged = 0); the circle must fit the track inside the
+  // fit window, and not the straight track before the rudder step
+  const fs::path d = fresh_dir("circle");
+  Result r = run("circle --thickness 0.5 --set controls.rudder_step_time=1 --settle-deg 3 --max-time 10 --no-plot "
+                 "--out " + d.string(), "circle");
+  REQUIRE(r.code == 0);
+  std::stringstream csv(slurp(d / "circles.csv"));
+  std::string line;
+  std::getline(csv, line);
+  CHECK(line.rfind("thickness_m,diameter_m,converged,arc_deg", 0) == 0);
+  std::getline(csv, line);
+  std::vector<std::string> f;
+  std::stringstream ls(line);
+  std::string c;
+  while (std::getline(ls, c, ',')) f.push_back(c);
+  REQUIRE(f.size() == 14);
+  CHECK(f[2] == "0");          // arc shorter than 90 degrees
+  CHECK(std::stod(f[3]) > 1);
+  CHECK(f[10] == "max_time");
+  const auto j = nlohmann::json::parse(slurp(d / "points" / "0.5.json"))["result"];
+  const double cx = j["centre_m"][0], cy = j["centre_m"][1], R = 0.5 * j["diameter_m"].get<double>();
+  const double t0 = j["fit_window_s"][0], t1 = j["fit_window_s"][1];
+  CHECK(std::stod(f[1]) == Approx(2 * R));
+  CHECK(t0 > 1);
+  CHECK(t1 == Approx(10));
+  double ss = 0;
+  int n = 0;
+  for (const auto& p : j["track_t_x_y"]) {
+    const double t = p[0], res = std::hypot(p[1].get<double>() - cx, p[2].get<double>() - cy) - R;
+    if (t >= t0 && t <= t1) {
+      ss += res * res;
+      ++n;
+    } else if (t < 1) {
+      CHECK(std::abs(res) > 10 * j["fit_rms_m"].get<double>());   // the straight part is off the circle
+    }
+  }
+  REQUIRE(n >= 5);
+  CHECK(std::sqrt(ss / n) < 3 * j["fit_rms_m"].get<double>() + 0.02);   // cm-rounded samples
+  // the tracks file holds the 1 s samples of the whole run
+  std::stringstream tr(slurp(d / "tracks.csv"));
+  std::size_t rows = 0;
+  while (std::getline(tr, line)) ++rows;
+  CHECK(rows == 11);
+  // a scene without a rudder step is refused
+  r = run("circle " + kScenes + "/transit.toml --thickness 0.5 --no-plot --out " + d.string() + "_bad", "circle_bad");
+  CHECK(r.code == 1);
+  CHECK(r.err.find("rudder_step_time") != std::string::npos);
+}
+
+TEST_CASE("levelice plot draws a run's figures with gnuplot, the spectrum only when there is one",
+          "[sweep][plot]") {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    WARN("gnuplot is not installed (tools/setup-debian.sh installs gnuplot-nox): plot not tested");
+    return;
+  }
+  const fs::path d = fresh_dir("plot");
+  REQUIRE(run("run " + kScenes + "/towed.toml --set run.duration=2 --set run.steady_from=0.5 --out " + d.string(),
+              "plot_run").code == 0);
+  Result r = run("plot " + d.string(), "plot");
+  REQUIRE(r.code == 0);
+  auto is_png = [](const fs::path& p) { return slurp(p).substr(0, 8) == "\x89PNG\r\n\x1a\n"; };
+  CHECK(is_png(d / "speeds.png"));
+  CHECK(is_png(d / "ice_forces.png"));
+  CHECK_FALSE(fs::exists(d / "spectrum.png"));
+  CHECK(r.out.find("no spectrum.csv") != std::string::npos);
+  CHECK(slurp(d / "ice_forces.gp").find("surge ice force F1 (kN)") != std::string::npos);
+  {
+    std::ofstream s(d / "spectrum.csv");
+    s << "f[Hz],psd[N2/Hz]\n0,1e9\n0.5,3e10\n1,2e9\n1.5,5e9\n2,1e8\n";
+  }
+  REQUIRE(run("plot " + d.string(), "plot2").code == 0);
+  CHECK(is_png(d / "spectrum.png"));
+  // a folder without a time series: one clear line, exit 1
+  r = run("plot " + (d / "nothing").string(), "plot_bad");
+  CHECK(r.code == 1);
+  CHECK(r.err.find("timeseries.csv") != std::string::npos);
+}
