@@ -134,11 +134,12 @@ std::string circles_script(const std::string& title, const std::vector<json>& ro
   bool any_unconverged = false;
   for (const auto& r : rows) any_unconverged = any_unconverged || !r.value("converged", false);
   std::ostringstream s;
-  s << gp_preamble("circles.png", 1200, 800) << "set title " << gp_quote(title) << "\n"
+  s << gp_preamble("circles.png", 1200, 800) << "set title " << gp_quote(title) << " noenhanced\n"
     << "set xlabel 'ice thickness h (m)'\n"
     << "set ylabel 'turning circle diameter D (m)'\n"
     << "set xrange [0:" << format_number(xmax) << "]\n"
     << "set yrange [0:*]\n"
+    << "set offsets 0, 0, graph 0.15, 0\n"
     << "set key top left\n"
     << "plot 'circles.csv' using 1:($3 == 1 ? $2 : NaN) skip 1 with linespoints pt 7 ps 1.6 lw 2 "
        "lc rgb '#d62728' title 'levelice: circle fitted to the steady turn', \\\n";
@@ -155,7 +156,7 @@ std::string circles_script(const std::string& title, const std::vector<json>& ro
 
 std::string tracks_script(const std::string& title, const std::vector<json>& rows) {
   std::ostringstream s;
-  s << gp_preamble("tracks.png", 1200, 1000) << "set title " << gp_quote(title) << "\n"
+  s << gp_preamble("tracks.png", 1200, 1000) << "set title " << gp_quote(title) << " noenhanced\n"
     << "set xlabel 'x, east (m)'\n"
     << "set ylabel 'y, north (m)'\n"
     << "set size ratio -1\n"

@@ -73,7 +73,7 @@ std::string hv_script(const std::string& title, const std::vector<json>& rows, d
   for (const auto& r : rows) any_unsteady = any_unsteady || !r.value("converged", false);
   std::ostringstream s;
   s << gp_preamble("hv.png", 1200, 800)
-    << "set title " << gp_quote(title) << "\n"
+    << "set title " << gp_quote(title) << " noenhanced\n"
     << "set xlabel 'ice thickness h (m)'\n"
     << "set ylabel 'steady ship speed (kn)'\n"
     << "set y2label 'steady ship speed (m/s)'\n"
@@ -82,6 +82,7 @@ std::string hv_script(const std::string& title, const std::vector<json>& rows, d
     << "set link y2 via y*1852.0/3600.0 inverse y*3600.0/1852.0\n"
     << "set xrange [0:" << format_number(xmax) << "]\n"
     << "set yrange [0:*]\n"
+    << "set offsets 0, 0, graph 0.15, 0\n"
     << "set key bottom left\n";
   if (a.capability > 0)
     s << "set arrow from " << format_number(a.capability) << ", graph 0 to " << format_number(a.capability)
@@ -187,7 +188,9 @@ void add_hv_command(CLI::App& app, Commands& cmds) {
       "Each thickness runs the scene (default: the transit, full propulsion) until its speed is steady:\n"
       "the run is cut into windows of --window s, and it is steady once the mean surge speeds of the last\n"
       "--windows windows each differ from the previous one by less than --tolerance m/s; the steady speed\n"
-      "and ice resistance are the means over those windows.  A run not steady by --max-time is kept with\n"
+      "and ice resistance are the means over those windows (for an exponential approach with time\n"
+      "constant tau, within 0.8 x --tolerance of the limit for tau = --window, 1.7 x for tau = 2 --window).\n"
+      "A run not steady by --max-time is kept with\n"
       "converged = 0 (its last windows).  The scene's run.duration and run.steady_from are not used.\n"
       "Lindqvist's static curve is the speed where Tnet(u) = R(h, u) (Eq. 16 and Lindqvist 1989).");
   add_sweep_options(c, a->sweep, "out/hv", "scene file (default: scenes/transit.toml)");

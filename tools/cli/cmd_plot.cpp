@@ -49,7 +49,7 @@ std::string panels_script(const std::string& png, const std::string& title, cons
                           const std::vector<Panel>& panels, long every, const fs::path& dir) {
   std::ostringstream s;
   s << gp_preamble(png, 1400, 1100) << "set multiplot layout " << panels.size() << ",1 title " << gp_quote(title)
-    << " font ',14'\n"
+    << " font ',14' noenhanced\n"
     << "set key top right\n"
     << "set lmargin 12\n";
   const int tcol = csv_column(header, "t[s]");
@@ -138,7 +138,7 @@ int plot_command(const PlotArgs& a) {
     }
     std::ostringstream s;
     s << gp_preamble("spectrum.png", 1200, 800)
-      << "set title " << gp_quote("Power spectrum of the surge ice force: " + name) << "\n"
+      << "set title " << gp_quote("Power spectrum of the surge ice force: " + name) << " noenhanced\n"
       << "set xlabel 'frequency f (Hz)'\n"
       << "set ylabel 'power spectral density of F1 ((kN)²/Hz)'\n"
       << "set logscale y\n"

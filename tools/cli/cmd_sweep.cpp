@@ -70,10 +70,11 @@ std::string sweep_script(const SweepCmdArgs& a, const std::string& title, const 
   const std::string ylabel = a.quantity == "breaking" ? "mean icebreaking force, −F1 of breaking (kN)"
                                                       : "mean ice resistance, −F1 of ice (kN)";
   std::ostringstream s;
-  s << gp_preamble("sweep.png", 1200, 800) << "set title " << gp_quote(title) << "\n"
-    << "set xlabel " << gp_quote(a.key) << "\n"
+  s << gp_preamble("sweep.png", 1200, 800) << "set title " << gp_quote(title) << " noenhanced\n"
+    << "set xlabel " << gp_quote(a.key) << " noenhanced\n"
     << "set ylabel " << gp_quote(ylabel) << "\n"
     << "set yrange [0:*]\n"
+    << "set offsets 0, 0, graph 0.15, 0\n"
     << "set key top left\n";
   if (logx) s << "set logscale x 2\nset xrange [" << format_number(lo / 1.3) << ":" << format_number(hi * 1.3) << "]\n";
   else if (!numeric) s << "set xrange [0.5:" << values.size() << ".5]\n";
@@ -88,7 +89,7 @@ std::string sweep_script(const SweepCmdArgs& a, const std::string& title, const 
       return l;
     }()) << "] 'sweep.csv' using " << x << ":(strcol(2) eq S ? $" << qc << "/1e3 : NaN)" << xtic
       << " skip 1 with linespoints pt 7 ps 1.4 lw 2 title sprintf('levelice, %s = %s', "
-      << gp_quote(a.series) << ", S), \\\n";
+      << gp_quote(a.series) << ", S) noenhanced, \\\n";
   }
   s << "     'sweep.csv' using " << x << ":(" << (has_series ? "strcol(2) eq " + gp_quote(series.front()) + " ? " : "")
     << "$" << lc << "/1e3" << (has_series ? " : NaN" : "") << ")"
