@@ -31,6 +31,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct CircleOptions {
   double settle_deg = 90.0, max_turn_deg = 360.0, max_time = 2400.0, min_arc_deg = 90.0;
+  double stall_speed = 0.1;   ///< m/s: a 60 s mean surge speed below this after the rudder step ends the run
 };
 
 struct CircleArgs {
@@ -57,6 +58,8 @@ json circle_point(const Scenario& sc, const CircleOptions& o) {
   bool settled = false;
   std::string end = "max_time";
   std::vector<double> fx, fy;
+  std::vector<double> u_per_s;   // 1 s samples of u after the rudder step, for the stall test
+  double u_sum_60 = 0;
   SpanSums acc;
   json track = json::array();
   RunRequest req;
@@ -91,6 +94,15 @@ json circle_point(const Scenario& sc, const CircleOptions& o) {
     if (back) {
       end = "reentered";
       return true;
+    }
+    if (k % track_stride == 0) {
+      u_per_s.push_back(s.nu(0));
+      u_sum_60 += s.nu(0);
+      if (u_per_s.size() > 60) u_sum_60 -= u_per_s[u_per_s.size() - 61];
+      if (u_per_s.size() >= 60 && u_sum_60 / 60 < o.stall_speed) {
+        end = "stalled";
+        return true;
+      }
     }
     if (turned >= o.max_turn_deg * kDeg) {
       end = "max_turn";
@@ -207,6 +219,7 @@ int circle_command(const CircleArgs& a) {
   plan.config["max_turn_deg"] = o.max_turn_deg;
   plan.config["max_time_s"] = o.max_time;
   plan.config["min_arc_deg"] = o.min_arc_deg;
+  plan.config["stall_speed_mps"] = o.stall_speed;
   plan.outputs = {"circles.csv", "tracks.csv", "circles.png", "tracks.png", "circles.gp", "tracks.gp"};
   plan.compute = [&](std::size_t i) -> std::optional<json> {
     json j = circle_point(scenes[i], o);
@@ -265,7 +278,8 @@ void add_circle_command(CLI::App& app, Commands& cmds) {
   c->footer(
       "Each thickness runs the scene (default: scenes/turning.toml, rudders to 45 deg at 100 s) until the\n"
       "ship's bow comes back within one beam of the track it left at least 2 Lpp earlier (it re-enters its\n"
-      "own channel), or it has turned --max-turn-deg since the rudder step, or --max-time.  The track of the\n"
+      "own channel), or it has turned --max-turn-deg since the rudder step, or it stalls (--stall-speed),\n"
+      "or --max-time.  The track of the\n"
       "centre of gravity from the moment the heading has turned --settle-deg until that end is fitted with\n"
       "a least-squares circle; its diameter is the turning circle diameter.  converged = 0 when the fitted\n"
       "arc is shorter than --min-arc-deg or the run stopped on numerical trouble.");
@@ -277,6 +291,9 @@ void add_circle_command(CLI::App& app, Commands& cmds) {
   c->add_option("--max-turn-deg", a->opt.max_turn_deg, "heading change that ends the run, deg (default 360)");
   c->add_option("--min-arc-deg", a->opt.min_arc_deg, "shortest fitted arc for converged = 1, deg (default 90)");
   c->add_option("--max-time", a->opt.max_time, "longest run, s (default 2400)");
+  c->add_option("--stall-speed", a->opt.stall_speed,
+                "the run ends (end = stalled) when the mean surge speed over 60 s after the rudder step is below "
+                "this, m/s (default 0.1)");
   c->add_option("--spec-thickness", a->spec_thickness, "thickness of the marked specification, m (default 0.5)");
   c->add_option("--spec-diameter", a->spec_diameter, "diameter of the marked specification, m (default 500)");
   cmds.push_back({c, [a] { return circle_command(*a); }});
