@@ -35,8 +35,22 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
+// names carry the process id: other checkouts' tests may run at the same time
+std::string tmp_name(const std::string& name) { return "levelice_sweep_" + std::to_string(getpid()) + "_" + name; }
+
+// removes this process's files at exit (LEVELICE_KEEP_TEST_FILES=1 keeps them)
+struct Cleanup {
+  ~Cleanup() {
+    if (std::getenv("LEVELICE_KEEP_TEST_FILES")) return;
+    const std::string prefix = tmp_name("");
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(fs::temp_directory_path(), ec))
+      if (e.path().filename().string().rfind(prefix, 0) == 0) fs::remove_all(e.path(), ec);
+  }
+} cleanup;
+
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("levelice_sweep_" + name);
+  const fs::path d = fs::temp_directory_path() / tmp_name(name);
   fs::remove_all(d);
   return d;
 }
@@ -81,7 +95,7 @@ Result finish(pid_t pid, const fs::path& log) {
 }
 
 Result run(const std::string& args, const std::string& name) {
-  const fs::path log = fs::temp_directory_path() / ("levelice_sweep_log_" + name);
+  const fs::path log = fs::temp_directory_path() / tmp_name("log_" + name);
   return finish(spawn(args, log), log);
 }
 
@@ -97,7 +111,7 @@ std::vector<std::string> point_files(const fs::path& dir) {
 /// Starts a sweep, waits until `n` points are done, then sends `sig` to the
 /// sweep's process alone (not its workers) and waits for it to end.
 Result interrupt_after(const std::string& args, std::size_t n, int sig, const std::string& name) {
-  const fs::path log = fs::temp_directory_path() / ("levelice_sweep_log_" + name);
+  const fs::path log = fs::temp_directory_path() / tmp_name("log_" + name);
   const pid_t pid = spawn(args, log);
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path dir = words(args).back();
@@ -132,7 +146,7 @@ TEST_CASE("an interrupted hv sweep resumes with only the missing points and ends
           "[sweep][resume]") {
   // the uninterrupted sweep, once for all sections (Catch reruns the case per section)
   static bool have_whole = false;
-  const fs::path whole = fs::temp_directory_path() / "levelice_sweep_hv_whole";
+  const fs::path whole = fs::temp_directory_path() / tmp_name("hv_whole");
   const fs::path cut = fresh_dir("hv_cut"), killed = fresh_dir("hv_killed");
   Result r{0, "4/4 points (4 computed, 0 reused)", ""};
   if (!have_whole) {
@@ -272,6 +286,7 @@ TEST_CASE("levelice circle fits the steady part of a turn", "[sweep][circle]") {
   CHECK(std::stod(f[3]) > 1);
   CHECK(f[10] == "max_time");
   const auto j = nlohmann::json::parse(slurp(d / "points" / "0.5.json"))["result"];
+  REQUIRE(j["centre_m"].is_array());
   const double cx = j["centre_m"][0], cy = j["centre_m"][1], R = 0.5 * j["diameter_m"].get<double>();
   const double t0 = j["fit_window_s"][0], t1 = j["fit_window_s"][1];
   CHECK(std::stod(f[1]) == Approx(2 * R));
