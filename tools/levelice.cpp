@@ -21,6 +21,10 @@ int main(int argc, char** argv) {
   add_lindqvist_command(app, cmds);
   add_spectrum_command(app, cmds);
   add_calibrate_command(app, cmds);
+  add_hv_command(app, cmds);
+  add_circle_command(app, cmds);
+  add_sweep_command(app, cmds);
+  add_plot_command(app, cmds);
   if (argc > 1 && argv[1][0] != '-') {
     std::string names;
     bool known = false;

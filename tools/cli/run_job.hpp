@@ -30,6 +30,9 @@ struct RunRequest {
   bool bullet_world = true;
   /// Called after every step (e.g. to take video frames); must not change the simulation.
   std::function<void(const ShipSimulation&)> on_step;
+  /// Called after every step (after on_step); returning true ends the run
+  /// there, as complete (e.g. a sweep detected a steady state).
+  std::function<bool(const ShipSimulation&)> until;
 };
 
 struct RunOutcome {
