@@ -1,5 +1,5 @@
 // List and range arguments of the command line.
-#include "cli/args.hpp"
+#include "cli/sweep.hpp"
 
 #include "levelice/error.hpp"
 
@@ -19,6 +19,6 @@ TEST_CASE("ranges and lists of values", "[args]") {
   CHECK_THROWS_WITH(parse_values("--thickness", "0.2:x:0.1"), Catch::Contains("--thickness") && Catch::Contains("'x'"));
   CHECK_THROWS_WITH(parse_values("--x", "1:2"), Catch::Contains("FROM:TO:STEP"));
   CHECK_THROWS_WITH(parse_values("--x", "1:2:0"), Catch::Contains("STEP must be > 0"));
-  CHECK_THROWS_WITH(parse_values("--x", "1,,2"), Catch::Contains("not a number"));
+  CHECK_THROWS_WITH(parse_values("--x", "1,,2"), Catch::Contains("empty item"));
   CHECK_THROWS_WITH(parse_values("--x", "0:1e9:1"), Catch::Contains("10000"));
 }

@@ -18,10 +18,10 @@
 // The grid minimum is refined by halving the steps around it (--refine).
 // Reported: the minimum, its residuals, the spread over the inclinations,
 // and J at the neighbouring grid points (the sensitivity).
-#include "args.hpp"
 #include "commands.hpp"
 #include "parallel.hpp"
 #include "run_job.hpp"
+#include "sweep.hpp"
 
 #include "levelice/engine/recorder.hpp"
 #include "levelice/error.hpp"

@@ -78,7 +78,11 @@ std::vector<double> parse_values(const std::string& option, const std::string& t
     if (to < from) throw InputError(option, text, "TO must be >= FROM");
     const double n = std::floor((to - from) / step + 1e-9) + 1;
     if (n > static_cast<double>(kMax)) throw InputError(option, text, "more than 10000 values");
-    for (long i = 0; i < static_cast<long>(n); ++i) out.push_back(round12(from + static_cast<double>(i) * step));
+    for (long i = 0; i < static_cast<long>(n); ++i) {
+      double v = from + static_cast<double>(i) * step;
+      if (std::abs(v) < 1e-9 * step) v = 0;  // -0.15 + 3 x 0.05 is 0, not 2.8e-17
+      out.push_back(round12(v));
+    }
     return out;
   }
   for (const auto& s : split_list(option, text)) out.push_back(round12(parse_number(option, text, s)));
@@ -314,7 +318,10 @@ void finish_sweep(const SweepPlan& plan, const SweepOutcome& out) {
     fs::remove(plan.dir / "INCOMPLETE");
   } else {
     std::string text = "This sweep is not complete; continue it with the same command and --resume.\nmissing points:";
-    for (const auto& m : missing) text += " " + m.get<std::string>();
+    for (const auto& m : missing) {
+      text += ' ';  // (not " " + s: GCC 12's -Wrestrict false positive, PR 105329)
+      text += m.get<std::string>();
+    }
     write_file_atomic(plan.dir / "INCOMPLETE", text + "\n");
   }
 }
