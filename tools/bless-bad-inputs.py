@@ -57,6 +57,9 @@ ROWS = [
     ("calibrate: one speed for two unknowns", "calibrate --speeds 5"),
     ("calibrate: malformed range", "calibrate --cl 0.3:0.2:0.05"),
     ("spectrum: run folder without a time series", "spectrum " + F + "existing_out"),
+    ("hv: malformed thickness range", "hv --thickness 1.0:0.2:0.1 --out /tmp/levelice-bad-input-hv"),
+    ("circle: unknown --set key in a sweep", "circle --thickness 0.5 --set ice.thicknes=1 --out /tmp/levelice-bad-input-circle"),
+    ("plot: folder that holds no run", "plot " + F + "nowhere"),
 ]
 
 
