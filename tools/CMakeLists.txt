@@ -9,3 +9,7 @@ target_link_libraries(levelice_cli PUBLIC levelice_scenes levelice_engine nlohma
 
 add_executable(levelice levelice.cpp)
 target_link_libraries(levelice PRIVATE levelice_cli levelice_warnings)
+
+# The benchmark (issue 8): build/bin/levelice-bench; never part of ctest.
+add_executable(levelice-bench bench/levelice_bench.cpp)
+target_link_libraries(levelice-bench PRIVATE levelice_scenes levelice_engine CLI11::CLI11 levelice_warnings)

@@ -7,11 +7,28 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
 namespace levelice {
 namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Stage clock: lap() adds the time since the last lap to `acc` (when on).
+struct StageClock {
+  bool on;
+  Clock::time_point t;
+  explicit StageClock(bool enabled) : on(enabled), t(enabled ? Clock::now() : Clock::time_point{}) {}
+  void lap(double& acc) {
+    if (!on) return;
+    const Clock::time_point now = Clock::now();
+    acc += std::chrono::duration<double>(now - t).count();
+    t = now;
+  }
+  void restart() { if (on) t = Clock::now(); }
+};
 
 double scaled_norm(const Vec3& t, double length) {
   return std::sqrt(t(0) * t(0) + t(1) * t(1) + (t(2) / length) * (t(2) / length));
@@ -59,7 +76,19 @@ ShipSimulation::ShipSimulation(const Scenario& scenario) : scenario_(scenario) {
   check_finite(state_, forces_);
 }
 
+StepProfile ShipSimulation::profile() const {
+  StepProfile p = profile_;
+  if (ice_) p.ice = ice_->profile();
+  return p;
+}
+
+void ShipSimulation::set_timing(bool on) {
+  timing_ = on;
+  if (ice_) ice_->set_timing(on);
+}
+
 void ShipSimulation::reevaluate(KinematicState& s) {
+  ++profile_.evaluations;
   forces_ = assemble_forces(ctx_, s, controls_, &eval_);
   if (scenario_.motion.mode == MotionSpec::Mode::towed) s.nu_dot = Vec3::Zero();
   else s.nu_dot = mass_inv_ * forces_.total;
@@ -78,6 +107,7 @@ ShipSimulation::Advance ShipSimulation::advance(const KinematicState& s, const C
     a.state.nu = Vec3(u, 0, 0);
     a.state.nu_dot = Vec3::Zero();
     a.forces = assemble_forces(ctx_, a.state, c, &a.eval);
+    ++profile_.evaluations;
     a.iterations = 1;
     return a;
   }
@@ -89,6 +119,7 @@ ShipSimulation::Advance ShipSimulation::advance(const KinematicState& s, const C
   for (int i = 0; i < opt.max_iterations; ++i) {
     const KinematicState trial = newmark_advance(s, acc, h);
     a.forces = assemble_forces(ctx_, trial, c, &a.eval);
+    ++profile_.evaluations;
     ++a.iterations;
     const Vec3& tau = a.forces.total;
     const double scale = std::max({scaled_norm(tau, length), scaled_norm(tau_prev, length), 1.0});
@@ -102,6 +133,8 @@ ShipSimulation::Advance ShipSimulation::advance(const KinematicState& s, const C
 }
 
 void ShipSimulation::step() {
+  StageClock total(timing_);
+  StageClock clock = total;
   const StepperOptions& opt = scenario_.stepper;
   const double t0 = time();
   const double dt = opt.dt;
@@ -117,6 +150,7 @@ void ShipSimulation::step() {
   double done = 0;
   while (done < dt) {
     const double h = dt - done;
+    clock.restart();
     Advance a = advance(s, controls_, h);
     st.iterations += a.iterations;
     st.converged = st.converged && a.converged;
@@ -146,6 +180,7 @@ void ShipSimulation::step() {
       taken = hi;
       ++st.located_breaks;
     }
+    clock.lap(profile_.iterate_s);
     // commit at the end of what was taken
     const CommitStats cs =
         ice_->commit(hull(), a.eval, a.state.eta, a.state.twist(), t0 + done + taken);
@@ -155,7 +190,11 @@ void ShipSimulation::step() {
     s = a.state;
     forces_ = a.forces;
     eval_ = std::move(a.eval);
-    if (cs.breaks > 0 || cs.cleared_nodes > 0) reevaluate(s);
+    if (cs.breaks > 0 || cs.cleared_nodes > 0) {
+      clock.restart();
+      reevaluate(s);
+      clock.lap(profile_.reevaluate_s);
+    }
     start_ratio = ratio_of(eval_);
     done += taken;
     if (dt - done < 1e-9 * dt) break;
@@ -168,6 +207,10 @@ void ShipSimulation::step() {
   counters_.located_breaks += st.located_breaks;
   last_ = st;
   check_finite(state_, forces_);
+  ++profile_.steps;
+  profile_.contact_nodes += static_cast<long>(eval_.contacts.nodes_in_contact());
+  profile_.zones += static_cast<long>(eval_.contacts.zones.size());
+  total.lap(profile_.step_s);
 }
 
 void ShipSimulation::check_finite(const KinematicState& s, const ForceBuffers& f) const {

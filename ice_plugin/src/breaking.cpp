@@ -234,18 +234,19 @@ double remove_wedge(IceEdge& edge, IceEdge::NodeId start, const Vec2& c1, double
 std::size_t clear_crushed_ice(IceEdge& edge, const Hull& hull, const ContactSet& contacts,
                               const Pose2& pose, const Twist2& nu, const Vec2& ice_velocity_E) {
   const Vec2 v_ice_B = pose.rotate_to_body(ice_velocity_E);
+  const PoseFrame fr(pose);
   std::size_t moved = 0;
   for (const ContactZone& z : contacts.zones) {
     for (IceEdge::NodeId id : z.nodes) {
       if (!edge.alive(id)) continue;
-      const Vec2 p_B = pose.to_body(edge.position(id));
+      const Vec2 p_B = fr.to_body(edge.position(id));
       if (!hull.contains(p_B)) continue;
       const std::size_t j = hull.nearest_segment(p_B);
       const HullSegment& s = hull.segment(j);
       if ((nu.point_velocity(p_B) - v_ice_B).dot(s.n) > 0) continue;  // still pressing
       Vec2 q = hull.closest_boundary_point(p_B) + kClearOffset * s.n;
       for (int k = 0; k < 4 && hull.contains(q); ++k) q += 10 * kClearOffset * s.n;
-      edge.move(id, pose.to_earth(q));
+      edge.move(id, fr.to_earth(q));
       ++moved;
     }
   }

@@ -123,10 +123,67 @@ Hull Hull::make(const std::vector<Vec2>& points, const std::vector<double>& slop
     Vec2 b = in0 + in1;
     h.bisectors_[i] = b.norm() > 1e-12 ? Vec2(b.normalized()) : Vec2(h.segments_[i].t);
   }
+  h.build_grid();
   return h;
 }
 
+long Hull::Grid::cell(const Vec2& p) const {
+  const double fx = (p.x() - x0) / h, fy = (p.y() - y0) / h;
+  if (!(fx >= 0 && fy >= 0 && fx < static_cast<double>(nx) && fy < static_cast<double>(ny))) return -1;
+  return static_cast<long>(fy) * nx + static_cast<long>(fx);
+}
+
+void Hull::build_grid() {
+  // about 128 cells along the hull's larger side; a margin of 8 cells
+  // (at least 2 m) around the box, where contact nodes come near
+  const double size = std::max(bounds_.hi.x() - bounds_.lo.x(), bounds_.hi.y() - bounds_.lo.y());
+  Grid g;
+  g.h = size / 128.0;
+  const double margin = std::max(2.0, 8 * g.h);
+  g.x0 = bounds_.lo.x() - margin;
+  g.y0 = bounds_.lo.y() - margin;
+  g.nx = static_cast<long>(std::ceil((bounds_.hi.x() + margin - g.x0) / g.h));
+  g.ny = static_cast<long>(std::ceil((bounds_.hi.y() + margin - g.y0) / g.h));
+  const double r = 0.5 * std::sqrt(2.0) * g.h;  // half the cell's diagonal
+  const std::size_t cells = static_cast<std::size_t>(g.nx * g.ny);
+  g.start.assign(cells + 1, 0);
+  g.side.assign(cells, 0);
+  std::vector<double> d(segments_.size());
+  for (long k = 0; k < g.ny; ++k) {
+    for (long i = 0; i < g.nx; ++i) {
+      const std::size_t c = static_cast<std::size_t>(k * g.nx + i);
+      const Vec2 centre(g.x0 + (static_cast<double>(i) + 0.5) * g.h,
+                        g.y0 + (static_cast<double>(k) + 0.5) * g.h);
+      double dmin = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < segments_.size(); ++j) {
+        d[j] = std::sqrt(segment_distance_sq(segments_[j], centre));
+        dmin = std::min(dmin, d[j]);
+      }
+      // a segment nearest to some point p of the cell (|p - centre| <= r)
+      // has d_j(centre) - r <= d_j(p) = dmin(p) <= dmin(centre) + r; the
+      // slack covers rounding
+      for (std::size_t j = 0; j < segments_.size(); ++j)
+        if (d[j] <= dmin + 2 * r + 1e-9) g.list.push_back(static_cast<std::uint32_t>(j));
+      g.start[c + 1] = static_cast<std::uint32_t>(g.list.size());
+      // the whole cell lies farther than 1e-6 m from the waterline: every
+      // point of it is on the centre's side, far beyond the 1e-9 m tolerance
+      if (dmin > r + 1e-6) g.side[c] = contains_scan(centre) ? 1 : 2;
+    }
+  }
+  grid_ = std::move(g);
+}
+
 bool Hull::contains(const Vec2& p) const {
+  if (p.x() <= bounds_.lo.x() || p.x() >= bounds_.hi.x() || p.y() <= bounds_.lo.y() ||
+      p.y() >= bounds_.hi.y())
+    return false;
+  const long c = grid_.cell(p);
+  if (c >= 0 && grid_.side[static_cast<std::size_t>(c)] != 0)
+    return grid_.side[static_cast<std::size_t>(c)] == 1;
+  return contains_scan(p);
+}
+
+bool Hull::contains_scan(const Vec2& p) const {
   if (p.x() <= bounds_.lo.x() || p.x() >= bounds_.hi.x() || p.y() <= bounds_.lo.y() ||
       p.y() >= bounds_.hi.y())
     return false;
@@ -148,6 +205,23 @@ bool Hull::contains(const Vec2& p) const {
 }
 
 std::size_t Hull::nearest_segment(const Vec2& p, double* distance) const {
+  const long c = grid_.cell(p);
+  if (c < 0) return nearest_scan(p, distance);
+  // the cell's candidates hold every segment that can be nearest, in
+  // ascending order: the same strict comparison picks the same one
+  std::size_t best = 0;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  const std::uint32_t* it = grid_.list.data() + grid_.start[static_cast<std::size_t>(c)];
+  const std::uint32_t* end = grid_.list.data() + grid_.start[static_cast<std::size_t>(c) + 1];
+  for (; it != end; ++it) {
+    const double d2 = segment_distance_sq(segments_[*it], p);
+    if (d2 < best_d2) { best_d2 = d2; best = *it; }
+  }
+  if (distance) *distance = std::sqrt(best_d2);
+  return best;
+}
+
+std::size_t Hull::nearest_scan(const Vec2& p, double* distance) const {
   std::size_t best = 0;
   double best_d2 = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < segments_.size(); ++j) {

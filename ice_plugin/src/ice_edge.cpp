@@ -43,8 +43,10 @@ IceEdge::~IceEdge() = default;
 
 IceEdge::IceEdge(const IceEdge& o)
     : spacing_(o.spacing_), nodes_(o.nodes_), free_(o.free_), pending_free_(o.pending_free_),
-      head_(o.head_), tail_(o.tail_), live_(o.live_), index_(std::make_unique<Index>()) {
+      head_(o.head_), tail_(o.tail_), live_(o.live_), index_(std::make_unique<Index>()),
+      edits_(o.edits_), edit_count_(o.edit_count_) {
   index_->leaf.assign(nodes_.size(), nullptr);
+  long_pos_.assign(nodes_.size(), kNone);
   for (NodeId id = head_; id != kNone && nodes_[id].next != kNone; id = nodes_[id].next)
     update_leaf(id);
 }
@@ -76,18 +78,44 @@ IceEdge::NodeId IceEdge::alloc(const Vec2& p) {
     id = static_cast<NodeId>(nodes_.size());
     nodes_.emplace_back();
     index_->leaf.push_back(nullptr);
+    long_pos_.push_back(kNone);
   }
   Node& n = nodes_[id];
   n.p = p;
   n.prev = n.next = kNone;
   n.alive = true;
   ++live_;
+  log_edit(id);
   return id;
+}
+
+void IceEdge::log_edit(NodeId id) {
+  constexpr std::size_t kLimit = 65536;
+  if (edits_.size() >= kLimit) edits_.erase(edits_.begin(), edits_.begin() + kLimit / 2);
+  edits_.push_back(id);
+  ++edit_count_;
+}
+
+void IceEdge::set_long(NodeId id, bool is_long) {
+  NodeId& pos = long_pos_[id];
+  if (is_long == (pos != kNone)) return;
+  if (is_long) {
+    pos = static_cast<NodeId>(long_.size());
+    long_.push_back(id);
+  } else {
+    const NodeId last = long_.back();
+    long_[pos] = last;
+    long_pos_[last] = pos;
+    long_.pop_back();
+    pos = kNone;
+  }
 }
 
 void IceEdge::update_leaf(NodeId id) {
   const NodeId nx = nodes_[id].next;
   if (nx == kNone) { remove_leaf(id); return; }
+  // the same length and comparison as refine()'s
+  set_long(id, (nodes_[nx].p - nodes_[id].p).norm() > 1.5 * spacing_);
   Box2 b;
   b.expand(nodes_[id].p);
   b.expand(nodes_[nx].p);
@@ -102,6 +130,7 @@ void IceEdge::update_leaf(NodeId id) {
 }
 
 void IceEdge::remove_leaf(NodeId id) {
+  set_long(id, false);
   btDbvtNode*& leaf = index_->leaf[id];
   if (leaf) {
     index_->tree.remove(leaf);
@@ -134,8 +163,15 @@ void IceEdge::query_segments(const Box2& box, std::vector<NodeId>& out) const {
 }
 
 std::size_t IceEdge::refine(const Box2& box) {
+  // the long segments whose broadphase box overlaps `box`: the same test as
+  // the tree query's at its leaves (an overlapping leaf's ancestors, which
+  // hold it, overlap too), so the same segments, sorted by id as a query's
   std::vector<NodeId> segs;
-  query_segments(box, segs);
+  const btDbvtVolume vol = volume_of(box);
+  for (NodeId id : long_)
+    if (Intersect(index_->leaf[id]->volume, vol)) segs.push_back(id);
+  if (segs.empty()) return 0;
+  std::sort(segs.begin(), segs.end());
   std::size_t added = 0;
   for (NodeId id : segs) {
     const Vec2 a = nodes_[id].p;
@@ -196,9 +232,11 @@ void IceEdge::erase(NodeId id) {
   pending_free_.push_back(id);
   --live_;
   update_leaf(pv);
+  log_edit(id);
 }
 
 void IceEdge::move(NodeId id, const Vec2& p) {
+  log_edit(id);
   nodes_[id].p = p;
   update_leaf(id);
   if (nodes_[id].prev != kNone) update_leaf(nodes_[id].prev);

@@ -1,10 +1,26 @@
 #include "levelice/ice/ice_sheet.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <utility>
 
 namespace levelice {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Adds the time since `t0` to `acc` and restarts `t0` (when timing is on).
+void lap(bool on, Clock::time_point& t0, double& acc) {
+  if (!on) return;
+  const Clock::time_point t1 = Clock::now();
+  acc += std::chrono::duration<double>(t1 - t0).count();
+  t0 = t1;
+}
+
+Clock::time_point start(bool on) { return on ? Clock::now() : Clock::time_point{}; }
+
+}  // namespace
 
 IceSheet IceSheet::straight(const IceModel& model, const Vec2& point_E, double track_heading,
                             double inclination, double half_width, double spacing) {
@@ -16,22 +32,42 @@ IceSheet IceSheet::straight(const IceModel& model, const Vec2& point_E, double t
 }
 
 std::size_t IceSheet::prepare(const Hull& hull, const Pose2& pose, double margin) {
+  Clock::time_point t = start(timing_);
   Box2 box = hull_box_earth(hull, pose);
   box.inflate(margin);
-  return edge_.refine(box);
+  const std::size_t added = edge_.refine(box);
+  cache_.follow(edge_);
+  edge_.clear_edit_log();
+  lap(timing_, t, profile_.refine_s);
+  profile_.refined_nodes += static_cast<long>(added);
+  return added;
 }
 
 IceEvaluation IceSheet::evaluate(const Hull& hull, const Pose2& pose, const Twist2& nu) const {
+  Clock::time_point t = start(timing_);
   IceEvaluation e;
-  e.contacts = find_contacts(edge_, hull, pose, &scratch_);
+  const long rebuilds = cache_.rebuilds();
+  e.contacts = find_contacts(edge_, hull, pose, cache_);
+  lap(timing_, t, profile_.contacts_s);
   e.loads = evaluate_icebreaking(model_, hull, edge_, e.contacts, pose, nu, drift_E);
+  lap(timing_, t, profile_.loads_s);
+  ++profile_.evaluations;
+  profile_.tested_nodes += static_cast<long>(e.contacts.candidates);
+  profile_.cache_rebuilds += cache_.rebuilds() - rebuilds;
+  profile_.contact_nodes += static_cast<long>(e.contacts.nodes_in_contact());
   return e;
 }
 
 CommitStats IceSheet::commit(const Hull& hull, const IceEvaluation& eval, const Pose2& pose,
                              const Twist2& nu, double time) {
-  return commit_step(edge_, hull, eval.contacts, eval.loads, pose, nu, time, &breaks_,
-                     drift_E);
+  Clock::time_point t = start(timing_);
+  const CommitStats st = commit_step(edge_, hull, eval.contacts, eval.loads, pose, nu, time,
+                                     &breaks_, drift_E);
+  cache_.follow(edge_);
+  edge_.clear_edit_log();
+  lap(timing_, t, profile_.commit_s);
+  ++profile_.commits;
+  return st;
 }
 
 }  // namespace levelice

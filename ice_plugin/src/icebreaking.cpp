@@ -49,6 +49,37 @@ Vec2 waterline_crossing(const Hull& hull, const Vec2& p_out, const Vec2& p_in) {
   return p_out + best_t * d;
 }
 
+// Contact zones from the sorted list of the nodes strictly inside the hull
+// (MODEL.md §4.1): runs of consecutive inside nodes, each starting where the
+// previous node is outside, in the list's order.
+void build_zones(const IceEdge& edge, const Hull& hull, const PoseFrame& fr,
+                 const std::vector<IceEdge::NodeId>& inside, ContactSet& out) {
+  auto is_inside = [&](IceEdge::NodeId id) {
+    return id != IceEdge::kNone && std::binary_search(inside.begin(), inside.end(), id);
+  };
+  for (IceEdge::NodeId id : inside) {
+    if (is_inside(edge.prev(id))) continue;
+    ContactZone z;
+    const IceEdge::NodeId before = edge.prev(id);
+    IceEdge::NodeId last = id;
+    for (IceEdge::NodeId k = id; is_inside(k); k = edge.next(k)) {
+      z.nodes.push_back(k);
+      last = k;
+    }
+    const IceEdge::NodeId after = edge.next(last);
+    if (before != IceEdge::kNone)
+      z.path_B.push_back(waterline_crossing(hull, fr.to_body(edge.position(before)),
+                                            fr.to_body(edge.position(id))));
+    for (IceEdge::NodeId k : z.nodes) z.path_B.push_back(fr.to_body(edge.position(k)));
+    if (after != IceEdge::kNone)
+      z.path_B.push_back(waterline_crossing(hull, fr.to_body(edge.position(after)),
+                                            fr.to_body(edge.position(last))));
+    out.zones.push_back(std::move(z));
+  }
+}
+
+constexpr double kCacheSlack = 1e-6;  // m, allowance for rounding in the cache's bounds
+
 }  // namespace
 
 ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose,
@@ -56,6 +87,7 @@ ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pos
   ContactScratch local;
   ContactScratch& sc = scratch ? *scratch : local;
   ContactSet out;
+  const PoseFrame fr(pose);
   Box2 box = hull_box_earth(hull, pose);
   box.inflate(1e-3);
   edge.query_segments(box, sc.segments);
@@ -72,33 +104,109 @@ ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pos
   // keep those strictly inside the hull (sorted order is kept)
   sc.inside.erase(std::remove_if(sc.inside.begin(), sc.inside.end(),
                                  [&](IceEdge::NodeId id) {
-                                   return !hull.contains(pose.to_body(edge.position(id)));
+                                   return !hull.contains(fr.to_body(edge.position(id)));
                                  }),
                   sc.inside.end());
-  auto is_inside = [&](IceEdge::NodeId id) {
-    return id != IceEdge::kNone && std::binary_search(sc.inside.begin(), sc.inside.end(), id);
-  };
+  build_zones(edge, hull, fr, sc.inside, out);
+  return out;
+}
 
-  // runs of consecutive inside nodes; each starts where prev is outside
-  for (IceEdge::NodeId id : sc.inside) {
-    if (is_inside(edge.prev(id))) continue;
-    ContactZone z;
-    const IceEdge::NodeId before = edge.prev(id);
-    IceEdge::NodeId last = id;
-    for (IceEdge::NodeId k = id; is_inside(k); k = edge.next(k)) {
-      z.nodes.push_back(k);
-      last = k;
-    }
-    const IceEdge::NodeId after = edge.next(last);
-    if (before != IceEdge::kNone)
-      z.path_B.push_back(waterline_crossing(hull, pose.to_body(edge.position(before)),
-                                            pose.to_body(edge.position(id))));
-    for (IceEdge::NodeId k : z.nodes) z.path_B.push_back(pose.to_body(edge.position(k)));
-    if (after != IceEdge::kNone)
-      z.path_B.push_back(waterline_crossing(hull, pose.to_body(edge.position(after)),
-                                            pose.to_body(edge.position(last))));
-    out.zones.push_back(std::move(z));
+// -- the contact cache ----------------------------------------------------------
+
+void ContactCache::follow(const IceEdge& edge) {
+  if (!valid_) { seen_ = edge.edit_count(); return; }
+  if (seen_ < edge.edit_log_start()) { valid_ = false; return; }   // edits lost: rebuild
+  const std::vector<IceEdge::NodeId>& log = edge.edit_log();
+  for (std::size_t k = static_cast<std::size_t>(seen_ - edge.edit_log_start()); k < log.size(); ++k) {
+    const IceEdge::NodeId id = log[k];
+    if (id >= mark_.size()) { mark_.resize(edge.pool_size(), 0); visit_.resize(edge.pool_size(), 0); }
+    if (mark_[id] == 2) continue;
+    mark_[id] = 2;   // an entry of it in near_ is stale from now on
+    fresh_.push_back(id);
   }
+  seen_ = edge.edit_count();
+  if (fresh_.size() > 512) valid_ = false;
+}
+
+double ContactCache::bound(const Pose2& p) const {
+  const double move = std::hypot(p.x - ref_.x, p.y - ref_.y);
+  return move + std::abs(p.psi - ref_.psi) * (rho_ + move) + kCacheSlack;
+}
+
+void ContactCache::rebuild(const IceEdge& edge, const Hull& hull, const Pose2& pose) {
+  for (const Entry& e : near_) if (e.id < mark_.size()) mark_[e.id] = 0;
+  for (IceEdge::NodeId id : fresh_) if (id < mark_.size()) mark_[id] = 0;
+  near_.clear();
+  fresh_.clear();
+  mark_.resize(edge.pool_size(), 0);
+  visit_.resize(edge.pool_size(), 0);
+  if (++visit_stamp_ == 0) {   // wrapped: start the stamps again
+    std::fill(visit_.begin(), visit_.end(), 0);
+    visit_stamp_ = 1;
+  }
+  ref_ = pose;
+  rho_ = hull.radius() + margin_;
+  seen_ = edge.edit_count();
+  const PoseFrame fr(pose);
+  Box2 box = hull_box_earth(hull, pose);
+  box.inflate(margin_ + 1e-3);
+  edge.query_segments(box, segments_);
+  const Box2& hb = hull.bounds();
+  auto consider = [&](IceEdge::NodeId id) {
+    if (visit_[id] == visit_stamp_) return;
+    visit_[id] = visit_stamp_;
+    const Vec2 p = fr.to_body(edge.position(id));
+    // distance to the hull's box first: most nodes are farther than M
+    const double bx = std::max({hb.lo.x() - p.x(), p.x() - hb.hi.x(), 0.0});
+    const double by = std::max({hb.lo.y() - p.y(), p.y() - hb.hi.y(), 0.0});
+    if (bx * bx + by * by > margin_ * margin_) return;
+    double d = 0;
+    if (!hull.contains(p)) {
+      hull.nearest_segment(p, &d);
+      if (d > margin_) return;
+    }
+    near_.push_back({d - kCacheSlack, id});
+    mark_[id] = 1;
+  };
+  for (IceEdge::NodeId id : segments_) {
+    consider(id);
+    if (edge.next(id) != IceEdge::kNone) consider(edge.next(id));
+  }
+  std::sort(near_.begin(), near_.end(), [](const Entry& a, const Entry& b) {
+    return a.d != b.d ? a.d < b.d : a.id < b.id;
+  });
+  valid_ = true;
+  ++rebuilds_;
+}
+
+ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose,
+                         ContactCache& cache) {
+  cache.follow(edge);
+  double delta = cache.valid_ ? cache.bound(pose) : 0;
+  if (!cache.valid_ || delta >= 0.5 * cache.margin_) {
+    cache.rebuild(edge, hull, pose);
+    delta = cache.bound(pose);
+  }
+  ContactSet out;
+  const PoseFrame fr(pose);
+  std::vector<IceEdge::NodeId>& inside = cache.inside_;
+  inside.clear();
+  long tested = 0;
+  for (const ContactCache::Entry& e : cache.near_) {
+    if (e.d > delta) break;
+    if (cache.mark_[e.id] != 1) continue;   // edited since: tested below
+    ++tested;
+    if (hull.contains(fr.to_body(edge.position(e.id)))) inside.push_back(e.id);
+  }
+  for (IceEdge::NodeId id : cache.fresh_) {
+    if (!edge.alive(id)) continue;
+    ++tested;
+    if (hull.contains(fr.to_body(edge.position(id)))) inside.push_back(id);
+  }
+  cache.tested_ += tested;
+  out.candidates = static_cast<std::size_t>(tested);
+  std::sort(inside.begin(), inside.end());
+  build_zones(edge, hull, fr, inside, out);
   return out;
 }
 
@@ -236,6 +344,7 @@ IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const Ice
   const IceProperties& ice = model.ice;
   const double h = ice.thickness;
   const Vec2 v_ice_B = pose.rotate_to_body(ice_velocity_E);
+  const PoseFrame fr(pose);
   IceLoads out;
   out.zones.reserve(contacts.zones.size());
   ZoneAccumulator za;
@@ -276,8 +385,8 @@ IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const Ice
     }
 
     // wedge: icebreaking radius at the first and last contact nodes (Eq. 1)
-    const Vec2 first_B = pose.to_body(edge.position(zone.nodes.front()));
-    const Vec2 last_B = pose.to_body(edge.position(zone.nodes.back()));
+    const Vec2 first_B = fr.to_body(edge.position(zone.nodes.front()));
+    const Vec2 last_B = fr.to_body(edge.position(zone.nodes.back()));
     zl.first_E = edge.position(zone.nodes.front());
     zl.last_E = edge.position(zone.nodes.back());
     zl.radius_first = icebreaking_radius(ice, model.char_length,

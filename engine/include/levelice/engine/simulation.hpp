@@ -62,6 +62,29 @@ struct RunCounters {
   long refined_nodes = 0;
 };
 
+/// Where a run's wall time goes, stage by stage (STYLE.md 13; Box2D's
+/// b2Profile, MuJoCo's timers): steady_clock times (s) accumulated over the
+/// run, and counters.  The stages nest:
+///   step_s        step() in all
+///     ice.refine_s  IceSheet::prepare (refine the edge near the hull)
+///     iterate_s     advance(): the Newmark iterations and the located-break
+///                   sub-steps, with their force evaluations, which hold
+///       ice.contacts_s  find_contacts
+///       ice.loads_s     evaluate_icebreaking
+///     ice.commit_s  IceSheet::commit (wedges, crushed-ice clearing)
+///     reevaluate_s  the force evaluation after a commit that changed the ice
+/// Recording happens outside step() and is timed by its caller.  Reading
+/// the clock never changes a result; ShipSimulation::set_timing(false)
+/// stops the clock reads (counters still count).
+struct StepProfile {
+  double step_s = 0, iterate_s = 0, reevaluate_s = 0;
+  long steps = 0;
+  long evaluations = 0;        ///< force evaluations (iterations and re-evaluations)
+  long contact_nodes = 0;      ///< ice nodes in contact at the end of each step, summed
+  long zones = 0;              ///< contact zones at the end of each step, summed
+  IceProfile ice;              ///< the ice stages and their counters
+};
+
 class ShipSimulation {
  public:
   /// Validates the scenario (InputError) and sets up ship, ice and state.
@@ -84,6 +107,10 @@ class ShipSimulation {
   const ControlState& controls() const { return controls_; }  ///< of the last step
   const StepStats& last_step() const { return last_; }
   const RunCounters& counters() const { return counters_; }
+  /// Per-stage times and counters since construction.
+  StepProfile profile() const;
+  /// Turns the stage clock on or off (on by default).
+  void set_timing(bool on);
   /// contacts and loads at state() (after the last commit)
   const IceEvaluation& ice_evaluation() const { return eval_; }
   const IceSheet* ice() const { return ice_ ? &*ice_ : nullptr; }
@@ -121,6 +148,8 @@ class ShipSimulation {
   std::optional<ControlState> override_;
   StepStats last_;
   RunCounters counters_;
+  mutable StepProfile profile_;
+  bool timing_ = true;
   double towed_heading_ = 0;
 };
 

@@ -44,6 +44,23 @@ struct Pose2 {
   }
 };
 
+/// A pose with the cosine and sine of its heading computed once, for loops
+/// that transform many points.  The arithmetic is Pose2's, term for term, so
+/// the results are the same to the last bit.
+struct PoseFrame {
+  double x = 0, y = 0, c = 1, s = 0;
+  PoseFrame() = default;
+  explicit PoseFrame(const Pose2& p) : x(p.x), y(p.y), c(std::cos(p.psi)), s(std::sin(p.psi)) {}
+  Vec2 to_earth(const Vec2& p_B) const {
+    return {x + c * p_B.x() - s * p_B.y(), y + s * p_B.x() + c * p_B.y()};
+  }
+  Vec2 to_body(const Vec2& p_E) const {
+    const double dx = p_E.x() - x, dy = p_E.y() - y;
+    return {c * dx + s * dy, -s * dx + c * dy};
+  }
+  Vec2 rotate_to_body(const Vec2& v_E) const { return {c * v_E.x() + s * v_E.y(), -s * v_E.x() + c * v_E.y()}; }
+};
+
 /// Ship velocity in B: surge u (m/s), sway v (m/s), yaw rate r (rad/s).
 struct Twist2 {
   double u = 0, v = 0, r = 0;

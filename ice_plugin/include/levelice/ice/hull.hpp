@@ -8,6 +8,14 @@
 // n = (t.y, -t.x), slope (mean of its end nodes) and the unit bisectors at
 // the nodes that split the polygon's inside into nearest-segment regions
 // (used to treat a sharp stem symmetrically, MODEL.md §10.5).
+//
+// Point queries (contains, nearest_segment) are the inner loop of contact
+// detection and force evaluation.  make() also builds a uniform grid over
+// the hull's box (plus a margin): each cell lists the segments that can be
+// nearest to some point of the cell, and says whether the whole cell is
+// surely inside, surely outside or near the waterline.  The grid only
+// narrows the search: every answer is the one the plain scan over all
+// segments gives (the same index on ties, the same distance, bit for bit).
 #pragma once
 
 #include "levelice/ice/geometry.hpp"
@@ -52,6 +60,10 @@ class Hull {
   std::size_t nearest_segment(const Vec2& p_B, double* distance = nullptr) const;
   /// Nearest point on the boundary.
   Vec2 closest_boundary_point(const Vec2& p_B) const;
+  /// The plain scans over every segment that the grid narrows: same answers
+  /// as contains() and nearest_segment() (kept for tests and as the reference).
+  bool contains_scan(const Vec2& p_B) const;
+  std::size_t nearest_scan(const Vec2& p_B, double* distance = nullptr) const;
 
   const Box2& bounds() const { return bounds_; }   ///< in B
   double x_min() const { return bounds_.lo.x(); }
@@ -70,6 +82,18 @@ class Hull {
   // a point's inside test needs only the segments of its band
   std::vector<std::vector<std::uint32_t>> bands_;
   double band_y0_ = 0, band_h_ = 1;
+  // the query grid (see the file comment): cell (i, k) covers
+  // [x0 + i h, x0 + (i+1) h) x [y0 + k h, y0 + (k+1) h)
+  struct Grid {
+    double x0 = 0, y0 = 0, h = 1;
+    long nx = 0, ny = 0;
+    std::vector<std::uint32_t> start;   // per cell: its candidates are list[start[c] .. start[c+1])
+    std::vector<std::uint32_t> list;    // segment indices, ascending per cell
+    std::vector<std::uint8_t> side;     // per cell: 0 near the waterline, 1 surely inside, 2 surely outside
+    long cell(const Vec2& p) const;     // -1 outside the grid
+  };
+  Grid grid_;
+  void build_grid();
   Box2 bounds_;
   double area_ = 0, radius_ = 0;
 };

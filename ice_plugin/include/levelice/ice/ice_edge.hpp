@@ -61,8 +61,23 @@ class IceEdge {
 
   /// Subdivides every segment longer than 1.5 spacing where it runs through
   /// `box`, at multiples of the spacing from the segment's start.
-  /// Returns the number of nodes added.
+  /// Returns the number of nodes added.  Only the (few) long segments are
+  /// looked at: the edge keeps a list of them.
   std::size_t refine(const Box2& box);
+  /// Segments longer than 1.5 spacing (their start node ids, any order).
+  const std::vector<NodeId>& long_segments() const { return long_; }
+
+  // -- edit log (for caches that follow the edge, e.g. ContactCache) -----
+  /// Ids of the nodes inserted, moved or erased, in order, repeats included:
+  /// edit number k (counted from 0 since construction) is
+  /// edit_log()[k - edit_log_start()], for edit_log_start() <= k < edit_count().
+  /// The log is emptied by clear_edit_log(), and drops its oldest half by
+  /// itself past 65536 entries; a follower that finds edits it has not seen
+  /// dropped must start again from the whole edge.
+  const std::vector<NodeId>& edit_log() const { return edits_; }
+  std::uint64_t edit_count() const { return edit_count_; }
+  std::uint64_t edit_log_start() const { return edit_count_ - edits_.size(); }
+  void clear_edit_log() { edits_.clear(); }
 
   // -- editing (used by the break/clear commit) --------------------------
   NodeId insert_after(NodeId id, const Vec2& p);
@@ -87,6 +102,8 @@ class IceEdge {
   NodeId alloc(const Vec2& p);
   void update_leaf(NodeId id);   // segment id -> next(id)
   void remove_leaf(NodeId id);
+  void set_long(NodeId id, bool is_long);
+  void log_edit(NodeId id);
   void build(const std::vector<Vec2>& points);
 
   double spacing_;
@@ -95,6 +112,10 @@ class IceEdge {
   NodeId head_ = kNone, tail_ = kNone;
   std::size_t live_ = 0;
   std::unique_ptr<Index> index_;
+  std::vector<NodeId> long_;       // segments longer than 1.5 spacing
+  std::vector<NodeId> long_pos_;   // per node id: its index in long_, or kNone
+  std::vector<NodeId> edits_;
+  std::uint64_t edit_count_ = 0;
 };
 
 }  // namespace levelice

@@ -19,6 +19,23 @@ struct IceEvaluation {
   IceLoads loads;
 };
 
+/// Where the ice operations spend their time (STYLE.md 13): wall time per
+/// stage (steady_clock, s) and counters, accumulated since construction.
+/// Reading the clock never changes a result; IceSheet::set_timing(false)
+/// stops the clock reads (the counters still count).
+struct IceProfile {
+  double refine_s = 0;     ///< prepare(): refinement of the edge near the hull
+  double contacts_s = 0;   ///< evaluate(): find_contacts (broadphase, point in hull, zones)
+  double loads_s = 0;      ///< evaluate(): evaluate_icebreaking (areas, forces, wedges)
+  double commit_s = 0;     ///< commit(): wedge removal and crushed-ice clearing
+  long evaluations = 0;    ///< evaluate() calls
+  long contact_nodes = 0;  ///< ice nodes in contact, over all evaluations
+  long tested_nodes = 0;   ///< nodes tested against the hull polygon, over all evaluations
+  long cache_rebuilds = 0; ///< rebuilds of the contact cache (ContactCache)
+  long commits = 0;        ///< commit() calls
+  long refined_nodes = 0;  ///< nodes added by prepare()
+};
+
 class IceSheet {
  public:
   IceSheet(const IceModel& model, IceEdge edge) : model_(model), edge_(std::move(edge)) {}
@@ -43,6 +60,10 @@ class IceSheet {
   CommitStats commit(const Hull& hull, const IceEvaluation& eval, const Pose2& pose,
                      const Twist2& nu, double time);
 
+  const IceProfile& profile() const { return profile_; }
+  /// Turns the stage clock on or off (on by default); counters always count.
+  void set_timing(bool on) { timing_ = on; }
+
   /// Breaks since the last call (the caller records them).
   std::vector<BreakEvent> take_breaks() { return std::exchange(breaks_, {}); }
   const std::vector<BreakEvent>& pending_breaks() const { return breaks_; }
@@ -52,7 +73,9 @@ class IceSheet {
  private:
   IceModel model_;
   IceEdge edge_;
-  mutable ContactScratch scratch_;
+  mutable ContactCache cache_;
+  mutable IceProfile profile_;
+  bool timing_ = true;
   std::vector<BreakEvent> breaks_;
 };
 

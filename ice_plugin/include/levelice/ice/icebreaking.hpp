@@ -44,7 +44,9 @@ struct ContactZone {
 
 struct ContactSet {
   std::vector<ContactZone> zones;
-  std::size_t candidates = 0;   ///< segments the broadphase returned
+  /// work done: segments the broadphase returned (nodes tested, when found
+  /// through a ContactCache)
+  std::size_t candidates = 0;
   std::size_t nodes_in_contact() const {
     std::size_t n = 0;
     for (const auto& z : zones) n += z.nodes.size();
@@ -61,6 +63,55 @@ struct ContactScratch {
 /// MODEL.md §4.1.  `pose` places the hull in E.
 ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose,
                          ContactScratch* scratch = nullptr);
+
+/// The ice nodes near the hull, kept between searches so that the
+/// stepper's many evaluations at nearby poses test only the few nodes that
+/// can be inside the hull, instead of querying the broadphase and testing
+/// every node in the hull's box each time.
+///
+/// Design note.  A rebuild at pose P0 queries the broadphase with the hull's
+/// box inflated by the margin M and keeps every node within M of the hull
+/// (in the body frame at P0), with d = its distance to the waterline (0
+/// inside), sorted by d.  At a later pose P a node's body-frame position
+/// has moved by at most  delta = |x - x0| + |psi - psi0| (rho + |x - x0|)
+/// (rho = hull radius + M bounds its distance from the ship's origin), so a
+/// node farther than delta from the hull at P0 cannot be inside at P, and a
+/// node not kept (farther than M) cannot either while delta < M.  A search
+/// tests the kept nodes with d <= delta, and the nodes edited since the
+/// rebuild (read from the edge's edit log); it rebuilds once delta reaches
+/// M/2 or the edits pile up.  Both bounds carry a 1e-6 m allowance for
+/// rounding, so the contact set is exactly find_contacts' (same nodes,
+/// same zones in the same order, same paths).
+class ContactCache {
+ public:
+  explicit ContactCache(double margin_m = 0.5) : margin_(margin_m) {}
+  /// Reads the edge's edit log up to now (cheap; searches do it too).
+  void follow(const IceEdge& edge);
+  void reset() { valid_ = false; }
+  long rebuilds() const { return rebuilds_; }
+  long tested() const { return tested_; }   ///< nodes tested against the hull, in all
+
+ private:
+  friend ContactSet find_contacts(const IceEdge&, const Hull&, const Pose2&, ContactCache&);
+  void rebuild(const IceEdge& edge, const Hull& hull, const Pose2& pose);
+  double bound(const Pose2& pose) const;
+  struct Entry { double d; IceEdge::NodeId id; };
+  double margin_, rho_ = 0;
+  bool valid_ = false;
+  Pose2 ref_;
+  std::vector<Entry> near_;                 // sorted by d
+  std::vector<IceEdge::NodeId> fresh_;      // edited since the rebuild: always tested
+  std::vector<std::uint8_t> mark_;          // per node id: 0 not kept, 1 in near_, 2 in fresh_
+  std::vector<std::uint32_t> visit_;        // per node id: last rebuild that looked at it
+  std::uint32_t visit_stamp_ = 0;
+  std::uint64_t seen_ = 0;                  // edits read from the edge's log
+  std::vector<IceEdge::NodeId> segments_, inside_;
+  long rebuilds_ = 0, tested_ = 0;
+};
+
+/// find_contacts through a cache (same result; see ContactCache).
+ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose,
+                         ContactCache& cache);
 
 /// The hull's box in E at `pose`.
 Box2 hull_box_earth(const Hull& hull, const Pose2& pose);
