@@ -134,43 +134,152 @@ long Hull::Grid::cell(const Vec2& p) const {
 }
 
 void Hull::build_grid() {
-  // about 128 cells along the hull's larger side; a margin of 8 cells
-  // (at least 2 m) around the box, where contact nodes come near
+  // about 256 cells along the hull's larger side; a margin of 16 cells (at
+  // least 2 m) around the box, where contact nodes come near
   const double size = std::max(bounds_.hi.x() - bounds_.lo.x(), bounds_.hi.y() - bounds_.lo.y());
   Grid g;
-  g.h = size / 128.0;
-  const double margin = std::max(2.0, 8 * g.h);
+  g.h = size / 256.0;
+  const double margin = std::max(2.0, 16 * g.h);
   g.x0 = bounds_.lo.x() - margin;
   g.y0 = bounds_.lo.y() - margin;
-  g.nx = static_cast<long>(std::ceil((bounds_.hi.x() + margin - g.x0) / g.h));
-  g.ny = static_cast<long>(std::ceil((bounds_.hi.y() + margin - g.y0) / g.h));
-  const double r = 0.5 * std::sqrt(2.0) * g.h;  // half the cell's diagonal
+  constexpr long kBlock = 4;   // fine cells per coarse cell, each way
+  g.nx = kBlock * static_cast<long>(std::ceil((bounds_.hi.x() + margin - g.x0) / (kBlock * g.h)));
+  g.ny = kBlock * static_cast<long>(std::ceil((bounds_.hi.y() + margin - g.y0) / (kBlock * g.h)));
   const std::size_t cells = static_cast<std::size_t>(g.nx * g.ny);
   g.start.assign(cells + 1, 0);
   g.side.assign(cells, 0);
+  g.tstart.assign(cells + 1, 0);
+
+  // Candidates of a cell of half-diagonal r centred at c: a segment nearest
+  // to some point p of the cell (|p - c| <= r) has
+  //   d_j(c) - r <= d_j(p) = dmin(p) <= dmin(c) + r,
+  // so the list {j : d_j(c) <= dmin(c) + 2 r} holds it (the slack covers
+  // rounding).  A coarse level (kBlock x kBlock fine cells) is built from
+  // all segments; a fine cell's nearest segments are nearest for points of
+  // its coarse cell, so its list is built from the coarse cell's, exactly.
+  const double hc = kBlock * g.h;
+  const double rc = 0.5 * std::sqrt(2.0) * hc, r = 0.5 * std::sqrt(2.0) * g.h;
+  const long ncx = g.nx / kBlock, ncy = g.ny / kBlock;
+  std::vector<std::uint32_t> coarse;
   std::vector<double> d(segments_.size());
-  for (long k = 0; k < g.ny; ++k) {
-    for (long i = 0; i < g.nx; ++i) {
-      const std::size_t c = static_cast<std::size_t>(k * g.nx + i);
-      const Vec2 centre(g.x0 + (static_cast<double>(i) + 0.5) * g.h,
-                        g.y0 + (static_cast<double>(k) + 0.5) * g.h);
+  for (long kc = 0; kc < ncy; ++kc) {
+    for (long ic = 0; ic < ncx; ++ic) {
+      const Vec2 cc(g.x0 + (static_cast<double>(ic) + 0.5) * hc, g.y0 + (static_cast<double>(kc) + 0.5) * hc);
       double dmin = std::numeric_limits<double>::infinity();
       for (std::size_t j = 0; j < segments_.size(); ++j) {
-        d[j] = std::sqrt(segment_distance_sq(segments_[j], centre));
+        d[j] = std::sqrt(segment_distance_sq(segments_[j], cc));
         dmin = std::min(dmin, d[j]);
       }
-      // a segment nearest to some point p of the cell (|p - centre| <= r)
-      // has d_j(centre) - r <= d_j(p) = dmin(p) <= dmin(centre) + r; the
-      // slack covers rounding
+      coarse.clear();
       for (std::size_t j = 0; j < segments_.size(); ++j)
-        if (d[j] <= dmin + 2 * r + 1e-9) g.list.push_back(static_cast<std::uint32_t>(j));
-      g.start[c + 1] = static_cast<std::uint32_t>(g.list.size());
-      // the whole cell lies farther than 1e-6 m from the waterline: every
-      // point of it is on the centre's side, far beyond the 1e-9 m tolerance
-      if (dmin > r + 1e-6) g.side[c] = contains_scan(centre) ? 1 : 2;
+        if (d[j] <= dmin + 2 * rc + 1e-9) coarse.push_back(static_cast<std::uint32_t>(j));
+      for (long kf = 0; kf < kBlock; ++kf) {
+        for (long jf = 0; jf < kBlock; ++jf) {
+          const long i = ic * kBlock + jf, k = kc * kBlock + kf;
+          const std::size_t c = static_cast<std::size_t>(k * g.nx + i);
+          const Vec2 centre(g.x0 + (static_cast<double>(i) + 0.5) * g.h,
+                            g.y0 + (static_cast<double>(k) + 0.5) * g.h);
+          double fmin = std::numeric_limits<double>::infinity();
+          for (std::uint32_t j : coarse) {
+            d[j] = std::sqrt(segment_distance_sq(segments_[j], centre));
+            fmin = std::min(fmin, d[j]);
+          }
+          // the cell's list, filled in cell order below (CSR)
+          for (std::uint32_t j : coarse)
+            if (d[j] <= fmin + 2 * r + 1e-9) g.list.push_back(j);
+          g.start[c + 1] = static_cast<std::uint32_t>(g.list.size());
+          // the whole cell lies farther than 1e-6 m from the waterline: every
+          // point of it is on the centre's side, far beyond the 1e-9 m tolerance
+          if (fmin > r + 1e-6) g.side[c] = contains_scan(centre) ? 1 : 2;
+        }
+      }
     }
   }
+  // the lists were appended coarse cell by coarse cell: reorder to cell order
+  {
+    std::vector<std::uint32_t> start(cells + 1, 0), list;
+    list.reserve(g.list.size());
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> range(cells);
+    std::uint32_t at = 0;
+    for (long kc = 0; kc < ncy; ++kc)
+      for (long ic = 0; ic < ncx; ++ic)
+        for (long kf = 0; kf < kBlock; ++kf)
+          for (long jf = 0; jf < kBlock; ++jf) {
+            const std::size_t c = static_cast<std::size_t>((kc * kBlock + kf) * g.nx + ic * kBlock + jf);
+            // g.start[c + 1] holds the end of this cell's run, `at` its start
+            range[c] = {at, g.start[c + 1]};
+            at = g.start[c + 1];
+          }
+    for (std::size_t c = 0; c < cells; ++c) {
+      list.insert(list.end(), g.list.begin() + range[c].first, g.list.begin() + range[c].second);
+      start[c + 1] = static_cast<std::uint32_t>(list.size());
+    }
+    g.start = std::move(start);
+    g.list = std::move(list);
+  }
+  // segments touching each cell (their box, inflated by 1e-6 m, overlaps it)
+  std::vector<std::vector<std::uint32_t>> touch(cells);
+  for (std::size_t j = 0; j < segments_.size(); ++j) {
+    const HullSegment& sg = segments_[j];
+    const long i0 = static_cast<long>(std::floor((std::min(sg.a.x(), sg.b.x()) - 1e-6 - g.x0) / g.h));
+    const long i1 = static_cast<long>(std::floor((std::max(sg.a.x(), sg.b.x()) + 1e-6 - g.x0) / g.h));
+    const long k0 = static_cast<long>(std::floor((std::min(sg.a.y(), sg.b.y()) - 1e-6 - g.y0) / g.h));
+    const long k1 = static_cast<long>(std::floor((std::max(sg.a.y(), sg.b.y()) + 1e-6 - g.y0) / g.h));
+    for (long k = std::max(0L, k0); k <= std::min(g.ny - 1, k1); ++k)
+      for (long i = std::max(0L, i0); i <= std::min(g.nx - 1, i1); ++i)
+        touch[static_cast<std::size_t>(k * g.nx + i)].push_back(static_cast<std::uint32_t>(j));
+  }
+  for (std::size_t c = 0; c < cells; ++c) {
+    g.tlist.insert(g.tlist.end(), touch[c].begin(), touch[c].end());
+    g.tstart[c + 1] = static_cast<std::uint32_t>(g.tlist.size());
+  }
   grid_ = std::move(g);
+}
+
+double Hull::last_crossing(const Vec2& p, const Vec2& q) const {
+  // the hull segments that can meet p -> q touch the cells of its box
+  // (inflated like the segments' boxes); far away from the grid, or for a
+  // long p -> q, all segments are tested.  The largest t does not depend
+  // on the order of the tests.
+  const Vec2 d = q - p;
+  auto test = [&](const HullSegment& s, double& best_t) {
+    const Vec2 e = s.b - s.a;
+    const double den = cross(d, e);
+    if (std::abs(den) < 1e-300) return;
+    const Vec2 w = s.a - p;
+    const double t = cross(w, e) / den;   // along p -> q
+    const double u = cross(w, d) / den;   // along the hull segment
+    if (t >= 0 && t <= 1 && u >= 0 && u <= 1 && t > best_t) best_t = t;
+  };
+  double best_t = -1;
+  const Grid& g = grid_;
+  const double fx0 = (std::min(p.x(), q.x()) - 1e-6 - g.x0) / g.h;
+  const double fx1 = (std::max(p.x(), q.x()) + 1e-6 - g.x0) / g.h;
+  const double fy0 = (std::min(p.y(), q.y()) - 1e-6 - g.y0) / g.h;
+  const double fy1 = (std::max(p.y(), q.y()) + 1e-6 - g.y0) / g.h;
+  const bool in_grid = fx0 >= 0 && fy0 >= 0 && fx1 < static_cast<double>(g.nx) &&
+                       fy1 < static_cast<double>(g.ny);
+  const long i0 = in_grid ? static_cast<long>(fx0) : 0, i1 = in_grid ? static_cast<long>(fx1) : 0;
+  const long k0 = in_grid ? static_cast<long>(fy0) : 0, k1 = in_grid ? static_cast<long>(fy1) : 0;
+  if (!in_grid || (i1 - i0 + 1) * (k1 - k0 + 1) > 16) {
+    for (const HullSegment& s : segments_) test(s, best_t);
+    return best_t;
+  }
+  std::uint32_t seen[64];
+  std::size_t nseen = 0;
+  for (long k = k0; k <= k1; ++k)
+    for (long i = i0; i <= i1; ++i) {
+      const std::size_t c = static_cast<std::size_t>(k * g.nx + i);
+      for (std::uint32_t t = g.tstart[c]; t < g.tstart[c + 1]; ++t) {
+        const std::uint32_t j = g.tlist[t];
+        bool again = false;
+        for (std::size_t m = 0; m < nseen && !again; ++m) again = seen[m] == j;
+        if (again) continue;
+        if (nseen < 64) seen[nseen++] = j;   // (a 65th is tested again: harmless)
+        test(segments_[j], best_t);
+      }
+    }
+  return best_t;
 }
 
 bool Hull::contains(const Vec2& p) const {
@@ -178,9 +287,29 @@ bool Hull::contains(const Vec2& p) const {
       p.y() >= bounds_.hi.y())
     return false;
   const long c = grid_.cell(p);
-  if (c >= 0 && grid_.side[static_cast<std::size_t>(c)] != 0)
-    return grid_.side[static_cast<std::size_t>(c)] == 1;
-  return contains_scan(p);
+  if (c < 0) return contains_scan(p);
+  const std::uint8_t side = grid_.side[static_cast<std::size_t>(c)];
+  if (side != 0) return side == 1;
+  // near the waterline: contains_scan's parity over the band's segments, and
+  // its distance test only when inside: the nearest segment (in the cell's
+  // list) is within 1e-9 m exactly when one of the band's is (a segment
+  // outside the band is more than 2e-9 m away in y), so the answer is the same
+  bool inside = false;
+  const long nb = static_cast<long>(bands_.size());
+  const long band = std::clamp(static_cast<long>(std::floor((p.y() - band_y0_) / band_h_)), 0L, nb - 1);
+  for (std::uint32_t j : bands_[static_cast<std::size_t>(band)]) {
+    const Vec2& a = segments_[j].a;
+    const Vec2& b = segments_[j].b;
+    if ((a.y() > p.y()) != (b.y() > p.y())) {
+      const double x_cross = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+      if (p.x() < x_cross) inside = !inside;
+    }
+  }
+  if (!inside) return false;
+  double min_d2 = std::numeric_limits<double>::infinity();
+  for (std::uint32_t t = grid_.start[static_cast<std::size_t>(c)]; t < grid_.start[static_cast<std::size_t>(c) + 1]; ++t)
+    min_d2 = std::min(min_d2, segment_distance_sq(segments_[grid_.list[t]], p));
+  return min_d2 > kBoundaryTol * kBoundaryTol;
 }
 
 bool Hull::contains_scan(const Vec2& p) const {

@@ -150,6 +150,11 @@ void IceEdge::query_segments(const Box2& box, const std::function<void(NodeId)>&
 }
 
 void IceEdge::query_segments(const Box2& box, std::vector<NodeId>& out) const {
+  query_segments_unsorted(box, out);
+  std::sort(out.begin(), out.end());
+}
+
+void IceEdge::query_segments_unsorted(const Box2& box, std::vector<NodeId>& out) const {
   out.clear();
   struct Collector : btDbvt::ICollide {
     std::vector<NodeId>* out;
@@ -159,7 +164,6 @@ void IceEdge::query_segments(const Box2& box, std::vector<NodeId>& out) const {
   } c;
   c.out = &out;
   if (index_->tree.m_root) index_->tree.collideTV(index_->tree.m_root, volume_of(box), c);
-  std::sort(out.begin(), out.end());
 }
 
 std::size_t IceEdge::refine(const Box2& box) {

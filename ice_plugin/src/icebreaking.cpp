@@ -34,29 +34,19 @@ namespace {
 // Where the edge segment p_out -> p_in (B) crosses the waterline: the crossing
 // nearest to p_in.  Falls back to p_out when it lies on the waterline.
 Vec2 waterline_crossing(const Hull& hull, const Vec2& p_out, const Vec2& p_in) {
-  const Vec2 d = p_in - p_out;
-  double best_t = -1;
-  for (const HullSegment& s : hull.segments()) {
-    const Vec2 e = s.b - s.a;
-    const double den = cross(d, e);
-    if (std::abs(den) < 1e-300) continue;
-    const Vec2 w = s.a - p_out;
-    const double t = cross(w, e) / den;   // along p_out -> p_in
-    const double u = cross(w, d) / den;   // along the hull segment
-    if (t >= 0 && t <= 1 && u >= 0 && u <= 1 && t > best_t) best_t = t;
-  }
+  const double best_t = hull.last_crossing(p_out, p_in);
   if (best_t < 0) return hull.closest_boundary_point(p_out);
-  return p_out + best_t * d;
+  return p_out + best_t * (p_in - p_out);
 }
 
 // Contact zones from the sorted list of the nodes strictly inside the hull
 // (MODEL.md §4.1): runs of consecutive inside nodes, each starting where the
 // previous node is outside, in the list's order.
+// `is_inside(id)` must answer membership in `inside` (kNone: false).
+template <class IsInside>
 void build_zones(const IceEdge& edge, const Hull& hull, const PoseFrame& fr,
-                 const std::vector<IceEdge::NodeId>& inside, ContactSet& out) {
-  auto is_inside = [&](IceEdge::NodeId id) {
-    return id != IceEdge::kNone && std::binary_search(inside.begin(), inside.end(), id);
-  };
+                 const std::vector<IceEdge::NodeId>& inside, const IsInside& is_inside,
+                 ContactSet& out) {
   for (IceEdge::NodeId id : inside) {
     if (is_inside(edge.prev(id))) continue;
     ContactZone z;
@@ -107,7 +97,10 @@ ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pos
                                    return !hull.contains(fr.to_body(edge.position(id)));
                                  }),
                   sc.inside.end());
-  build_zones(edge, hull, fr, sc.inside, out);
+  auto is_inside = [&](IceEdge::NodeId id) {
+    return id != IceEdge::kNone && std::binary_search(sc.inside.begin(), sc.inside.end(), id);
+  };
+  build_zones(edge, hull, fr, sc.inside, is_inside, out);
   return out;
 }
 
@@ -135,11 +128,14 @@ double ContactCache::bound(const Pose2& p) const {
 
 void ContactCache::rebuild(const IceEdge& edge, const Hull& hull, const Pose2& pose) {
   for (const Entry& e : near_) if (e.id < mark_.size()) mark_[e.id] = 0;
+  for (const Entry& e : inner_) if (e.id < mark_.size()) mark_[e.id] = 0;
   for (IceEdge::NodeId id : fresh_) if (id < mark_.size()) mark_[id] = 0;
   near_.clear();
+  inner_.clear();
   fresh_.clear();
   mark_.resize(edge.pool_size(), 0);
   visit_.resize(edge.pool_size(), 0);
+  in_stamp_.resize(edge.pool_size(), 0);
   if (++visit_stamp_ == 0) {   // wrapped: start the stamps again
     std::fill(visit_.begin(), visit_.end(), 0);
     visit_stamp_ = 1;
@@ -150,7 +146,7 @@ void ContactCache::rebuild(const IceEdge& edge, const Hull& hull, const Pose2& p
   const PoseFrame fr(pose);
   Box2 box = hull_box_earth(hull, pose);
   box.inflate(margin_ + 1e-3);
-  edge.query_segments(box, segments_);
+  edge.query_segments_unsorted(box, segments_);
   const Box2& hb = hull.bounds();
   auto consider = [&](IceEdge::NodeId id) {
     if (visit_[id] == visit_stamp_) return;
@@ -161,20 +157,30 @@ void ContactCache::rebuild(const IceEdge& edge, const Hull& hull, const Pose2& p
     const double by = std::max({hb.lo.y() - p.y(), p.y() - hb.hi.y(), 0.0});
     if (bx * bx + by * by > margin_ * margin_) return;
     double d = 0;
-    if (!hull.contains(p)) {
-      hull.nearest_segment(p, &d);
-      if (d > margin_) return;
+    const std::size_t j = hull.nearest_segment(p, &d);
+    // the side, from the pseudonormal at the nearest point (the outward
+    // normal of the segment, or the bisector at a node), where it is
+    // unambiguous; nodes nearer than that are tested anyway
+    bool in = false;
+    if (d > 4 * kCacheSlack) {
+      const HullSegment& sg = hull.segment(j);
+      const double along = (p - sg.a).dot(sg.t);
+      if (along <= 0) in = (p - sg.a).dot(hull.bisector(j)) > 0;
+      else if (along >= sg.length) in = (p - sg.b).dot(hull.bisector((j + 1) % hull.size())) > 0;
+      else in = (p - sg.a).dot(sg.n) < 0;
     }
-    near_.push_back({d - kCacheSlack, id});
+    if (!in && d > margin_) return;   // inside nodes are all kept, however deep
+    // side undecided (on the waterline): tested at every search
+    const double d_lb = d > 4 * kCacheSlack ? d - kCacheSlack : -1.0;
+    (in ? inner_ : near_).push_back({d_lb, id});
     mark_[id] = 1;
   };
   for (IceEdge::NodeId id : segments_) {
     consider(id);
     if (edge.next(id) != IceEdge::kNone) consider(edge.next(id));
   }
-  std::sort(near_.begin(), near_.end(), [](const Entry& a, const Entry& b) {
-    return a.d != b.d ? a.d < b.d : a.id < b.id;
-  });
+  auto by_d = [](const Entry& a, const Entry& b) { return a.d != b.d ? a.d < b.d : a.id < b.id; };
+  std::sort(near_.begin(), near_.end(), by_d);
   valid_ = true;
   ++rebuilds_;
 }
@@ -192,21 +198,36 @@ ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pos
   std::vector<IceEdge::NodeId>& inside = cache.inside_;
   inside.clear();
   long tested = 0;
-  for (const ContactCache::Entry& e : cache.near_) {
-    if (e.d > delta) break;
-    if (cache.mark_[e.id] != 1) continue;   // edited since: tested below
-    ++tested;
-    if (hull.contains(fr.to_body(edge.position(e.id)))) inside.push_back(e.id);
-  }
-  for (IceEdge::NodeId id : cache.fresh_) {
-    if (!edge.alive(id)) continue;
+  auto test = [&](IceEdge::NodeId id) {
     ++tested;
     if (hull.contains(fr.to_body(edge.position(id)))) inside.push_back(id);
+  };
+  // near the waterline at the rebuild, or outside: tested if they can have
+  // come in; farther inside than the pose can have moved: inside still
+  for (const ContactCache::Entry& e : cache.near_) {
+    if (e.d > delta) break;
+    if (cache.mark_[e.id] == 1) test(e.id);   // (2: edited since, tested below)
   }
+  for (const ContactCache::Entry& e : cache.inner_) {
+    if (cache.mark_[e.id] != 1) continue;
+    if (e.d > delta) inside.push_back(e.id);
+    else test(e.id);
+  }
+  for (IceEdge::NodeId id : cache.fresh_)
+    if (edge.alive(id)) test(id);
   cache.tested_ += tested;
   out.candidates = static_cast<std::size_t>(tested);
   std::sort(inside.begin(), inside.end());
-  build_zones(edge, hull, fr, inside, out);
+  if (++cache.in_count_ == 0) {
+    std::fill(cache.in_stamp_.begin(), cache.in_stamp_.end(), 0);
+    cache.in_count_ = 1;
+  }
+  if (cache.in_stamp_.size() < edge.pool_size()) cache.in_stamp_.resize(edge.pool_size(), 0);
+  for (IceEdge::NodeId id : inside) cache.in_stamp_[id] = cache.in_count_;
+  auto is_inside = [&](IceEdge::NodeId id) {
+    return id != IceEdge::kNone && cache.in_stamp_[id] == cache.in_count_;
+  };
+  build_zones(edge, hull, fr, inside, is_inside, out);
   return out;
 }
 
@@ -218,11 +239,12 @@ double contact_area_triangle(double lc, double lh, double phi, double h) {
   return 0.5 * (lh + lh * (lc - h / std::tan(phi)) / lc) * h / std::sin(phi);  // Eq. 4
 }
 
-double contact_area_linear(double d0, double d1, double len, double phi, double h) {
+namespace {
+// contact_area_linear with sin phi and cos phi given
+double area_linear(double d0, double d1, double len, double s, double c, double h) {
   if (len <= 0) return 0;
   d0 = std::max(d0, 0.0);
   d1 = std::max(d1, 0.0);
-  const double s = std::sin(phi), c = std::cos(phi);
   const double cap = h / s;                 // slope length of the full thickness
   const double dstar = h * c / s;           // depth where the contact reaches it
   const double lo = std::min(d0, d1), hi = std::max(d0, d1);
@@ -230,6 +252,11 @@ double contact_area_linear(double d0, double d1, double len, double phi, double 
   if (hi <= dstar) return len * 0.5 * (d0 + d1) / c;
   const double below = (dstar - lo) / (hi - lo);   // fraction of the piece with d < d*
   return len * (below * 0.5 * (lo + dstar) / c + (1 - below) * cap);
+}
+}  // namespace
+
+double contact_area_linear(double d0, double d1, double len, double phi, double h) {
+  return area_linear(d0, d1, len, std::sin(phi), std::cos(phi), h);
 }
 
 // -- evaluation -----------------------------------------------------------------
@@ -262,7 +289,7 @@ void integrate_piece(const Hull& hull, double h, const Vec2& q0, const Vec2& q1,
   const double s0 = (q0 - sg.a).dot(sg.t), s1 = (q1 - sg.a).dot(sg.t);
   const double d0 = std::max(0.0, -(q0 - sg.a).dot(sg.n));
   const double d1 = std::max(0.0, -(q1 - sg.a).dot(sg.n));
-  const double area = (s0 - s1) * contact_area_linear(d0, d1, 1.0, sg.slope, h);
+  const double area = (s0 - s1) * area_linear(d0, d1, 1.0, sg.sin_phi, sg.cos_phi, h);
   SegmentAccumulator& a = za.at(j);
   a.area += area;
   a.area_s += area * 0.5 * (s0 + s1);
@@ -277,10 +304,10 @@ void integrate_piece(const Hull& hull, double h, const Vec2& q0, const Vec2& q1,
 // segment the path leaves, P -> m for the one it enters.  A symmetric
 // penetration of a sharp stem therefore splits exactly in two halves
 // (MODEL.md §10.5).
-void integrate_split(const Hull& hull, double h, const Vec2& q0, const Vec2& q1, int depth,
-                     ZoneAccumulator& za) {
+// j0, j1: the nearest segments of q0 and q1 (Hull::nearest_segment).
+void integrate_split(const Hull& hull, double h, const Vec2& q0, const Vec2& q1, std::size_t j0,
+                     std::size_t j1, int depth, ZoneAccumulator& za) {
   const std::size_t n = hull.size();
-  const std::size_t j0 = hull.nearest_segment(q0), j1 = hull.nearest_segment(q1);
   if (j0 == j1) { integrate_piece(hull, h, q0, q1, j0, za); return; }
   std::size_t shared = n;  // node between adjacent segments
   if (j1 == (j0 + 1) % n) shared = j1;
@@ -304,8 +331,9 @@ void integrate_split(const Hull& hull, double h, const Vec2& q0, const Vec2& q1,
   }
   if (depth < 6) {
     const Vec2 m = 0.5 * (q0 + q1);
-    integrate_split(hull, h, q0, m, depth + 1, za);
-    integrate_split(hull, h, m, q1, depth + 1, za);
+    const std::size_t jm = hull.nearest_segment(m);
+    integrate_split(hull, h, q0, m, j0, jm, depth + 1, za);
+    integrate_split(hull, h, m, q1, jm, j1, depth + 1, za);
     return;
   }
   integrate_piece(hull, h, q0, q1, hull.nearest_segment(0.5 * (q0 + q1)), za);
@@ -351,8 +379,12 @@ IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const Ice
   for (const ContactZone& zone : contacts.zones) {
     ZoneLoad zl;
     za.acc.clear();
-    for (std::size_t k = 0; k + 1 < zone.path_B.size(); ++k)
-      integrate_split(hull, h, zone.path_B[k], zone.path_B[k + 1], 0, za);
+    std::size_t j_next = zone.path_B.empty() ? 0 : hull.nearest_segment(zone.path_B[0]);
+    for (std::size_t k = 0; k + 1 < zone.path_B.size(); ++k) {
+      const std::size_t j0 = j_next;
+      j_next = hull.nearest_segment(zone.path_B[k + 1]);
+      integrate_split(hull, h, zone.path_B[k], zone.path_B[k + 1], j0, j_next, 0, za);
+    }
 
     for (const SegmentAccumulator& a : za.acc) {
       if (a.area <= 0) continue;

@@ -24,6 +24,12 @@
 
 #include <malloc.h>
 #include <sys/utsname.h>
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#define LEVELICE_BENCH_TOGGLE_COLLECT() CALLGRIND_TOGGLE_COLLECT
+#else
+#define LEVELICE_BENCH_TOGGLE_COLLECT() ((void)0)
+#endif
 
 #include <chrono>
 #include <cmath>
@@ -153,7 +159,11 @@ struct Result {
   }
 };
 
-Result run_case(const Case& c, bool timing) {
+// Instruction counts of a window of a run (callgrind started with
+// --collect-atstart=no): collection is toggled on at collect_from (s).
+struct Collect { double from = -1; };
+
+Result run_case(const Case& c, bool timing, const Collect& collect = {}) {
   Result r;
   r.c = c;
   Scenario sc = load_scenario(c.scene);
@@ -175,8 +185,13 @@ Result run_case(const Case& c, bool timing) {
   SteadyAccumulator steady(sc.run.steady_from);
   const long steps = std::lround(sc.run.duration / sc.stepper.dt);
   std::size_t next_point = 0;
+  bool collecting = false;
   try {
     for (long k = 1; k <= steps; ++k) {
+      if (!collecting && collect.from >= 0 && sim.time() >= collect.from - 0.5 * sc.stepper.dt) {
+        LEVELICE_BENCH_TOGGLE_COLLECT();
+        collecting = true;
+      }
       const auto t0 = Clock::now();
       world.step();
       const auto t1 = Clock::now();
@@ -203,6 +218,7 @@ Result run_case(const Case& c, bool timing) {
   } catch (const NumericalError& e) {
     r.error = e.what();
   }
+  if (collecting) LEVELICE_BENCH_TOGGLE_COLLECT();
   r.wall_s = r.world_s + r.record_s;
   r.duration = sim.time();
   r.prof = sim.profile();
@@ -281,7 +297,8 @@ int main(int argc, char** argv) {
   CLI::App app{"levelice-bench: speed and memory of levelice, case by case (not a test)"};
   bool quick = false, no_timing = false;
   std::string cases_arg, csv_path, memory_csv, note, scenes_dir = LEVELICE_SCENES_DIR;
-  double long_duration = 3600;
+  double long_duration = 3600, duration = -1;
+  Collect collect;
   app.add_flag("--quick", quick, "short runs (a few minutes in all at the current speed)");
   app.add_option("--cases", cases_arg,
                  "comma-separated subset of: transit-long, transit, transit-d50, transit-d100, "
@@ -293,6 +310,11 @@ int main(int argc, char** argv) {
   app.add_option("--scenes", scenes_dir, "folder of the scene files")->capture_default_str();
   app.add_option("--long-duration", long_duration, "simulated time of the long transit, s")
       ->capture_default_str();
+  app.add_option("--duration", duration, "simulated time of every chosen case, s (default: the "
+                 "scene's; --quick: shorter)");
+  app.add_option("--collect-from", collect.from,
+                 "under `valgrind --tool=callgrind --collect-atstart=no`: count instructions "
+                 "from this simulated time (s) to the end of each case");
   app.add_flag("--no-timing", no_timing, "turn the per-stage clock off (to measure its cost)");
   CLI11_PARSE(app, argc, argv);
 
@@ -365,7 +387,10 @@ int main(int argc, char** argv) {
     for (const auto& s : c.sets) std::cout << " --set " << s;
     std::cout << ") ..." << std::flush;
     try {
-      results.push_back(run_case(c, !no_timing));
+      Case run = c;
+      if (duration > 0) run.sets.push_back("run.duration=" + num(duration, 3));
+      if (duration > 0) run.sets.push_back("run.steady_from=0");
+      results.push_back(run_case(run, !no_timing, collect));
     } catch (const InputError& e) {
       std::cerr << "\nlevelice-bench: " << e.what() << "\n";
       return 1;

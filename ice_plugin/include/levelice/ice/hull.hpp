@@ -60,6 +60,9 @@ class Hull {
   std::size_t nearest_segment(const Vec2& p_B, double* distance = nullptr) const;
   /// Nearest point on the boundary.
   Vec2 closest_boundary_point(const Vec2& p_B) const;
+  /// Largest t in [0, 1] at which p_B + t (q_B - p_B) meets the waterline
+  /// (a segment's end points included), or -1 if it does not.
+  double last_crossing(const Vec2& p_B, const Vec2& q_B) const;
   /// The plain scans over every segment that the grid narrows: same answers
   /// as contains() and nearest_segment() (kept for tests and as the reference).
   bool contains_scan(const Vec2& p_B) const;
@@ -90,6 +93,7 @@ class Hull {
     std::vector<std::uint32_t> start;   // per cell: its candidates are list[start[c] .. start[c+1])
     std::vector<std::uint32_t> list;    // segment indices, ascending per cell
     std::vector<std::uint8_t> side;     // per cell: 0 near the waterline, 1 surely inside, 2 surely outside
+    std::vector<std::uint32_t> tstart, tlist;  // per cell: the segments touching it
     long cell(const Vec2& p) const;     // -1 outside the grid
   };
   Grid grid_;

@@ -58,6 +58,8 @@ class IceEdge {
   void query_segments(const Box2& box, const std::function<void(NodeId)>& f) const;
   /// Same, into a caller's buffer (sorted by id for a deterministic order).
   void query_segments(const Box2& box, std::vector<NodeId>& out) const;
+  /// Same, in the tree's order (for callers that do not depend on it).
+  void query_segments_unsorted(const Box2& box, std::vector<NodeId>& out) const;
 
   /// Subdivides every segment longer than 1.5 spacing where it runs through
   /// `box`, at multiples of the spacing from the segment's start.
