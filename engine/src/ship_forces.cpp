@@ -15,7 +15,7 @@ ForceBuffers assemble_forces(const ForceContext& ctx, const KinematicState& s,
   if (ctx.ice) {
     IceEvaluation local;
     IceEvaluation& e = eval ? *eval : local;
-    e = ctx.ice->evaluate(*ctx.hull, s.eta, nu);
+    ctx.ice->evaluate(*ctx.hull, s.eta, nu, e);
     f.ice_breaking = e.loads.tau;
     const Vec2 v_rel_B = Vec2(nu.u, nu.v) - s.eta.rotate_to_body(ctx.ice->drift_E);
     const Vec2 stem_E = s.eta.to_earth({ctx.hull->x_max(), 0.0});

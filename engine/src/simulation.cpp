@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace levelice {
 namespace {
@@ -94,9 +95,11 @@ void ShipSimulation::reevaluate(KinematicState& s) {
   else s.nu_dot = mass_inv_ * forces_.total;
 }
 
-ShipSimulation::Advance ShipSimulation::advance(const KinematicState& s, const ControlState& c,
-                                                double h) const {
-  Advance a;
+void ShipSimulation::advance(const KinematicState& s, const ControlState& c, double h,
+                             Advance& a) const {
+  a.iterations = 0;
+  a.converged = true;
+  a.residual = 0;
   if (scenario_.motion.mode == MotionSpec::Mode::towed) {
     // prescribed motion: constant speed along the initial heading
     a.state = s;
@@ -109,7 +112,7 @@ ShipSimulation::Advance ShipSimulation::advance(const KinematicState& s, const C
     a.forces = assemble_forces(ctx_, a.state, c, &a.eval);
     ++profile_.evaluations;
     a.iterations = 1;
-    return a;
+    return;
   }
   const double length = scenario_.ship.dims.lpp;
   const StepperOptions& opt = scenario_.stepper;
@@ -129,7 +132,6 @@ ShipSimulation::Advance ShipSimulation::advance(const KinematicState& s, const C
     if (a.residual < opt.tolerance) { a.converged = true; break; }
   }
   a.state = newmark_advance(s, acc, h);
-  return a;
 }
 
 void ShipSimulation::step() {
@@ -151,7 +153,8 @@ void ShipSimulation::step() {
   while (done < dt) {
     const double h = dt - done;
     clock.restart();
-    Advance a = advance(s, controls_, h);
+    Advance& a = adv_a_;
+    advance(s, controls_, h, a);
     st.iterations += a.iterations;
     st.converged = st.converged && a.converged;
     st.residual = a.residual;
@@ -163,12 +166,13 @@ void ShipSimulation::step() {
       for (int it = 0; it < 8 && (hi - lo) > 1e-3 * dt; ++it) {
         double f = (lo * ghi - hi * glo) / (ghi - glo);   // regula falsi (Illinois)
         f = std::clamp(f, lo + 0.01 * (hi - lo), hi - 0.01 * (hi - lo));
-        Advance b = advance(s, controls_, f);
+        Advance& b = adv_b_;
+        advance(s, controls_, f, b);
         st.iterations += b.iterations;
         st.converged = st.converged && b.converged;
         const double g = ratio_of(b.eval) - 1;
         if (g >= 0) {
-          hi = f; ghi = g; a = std::move(b);
+          hi = f; ghi = g; std::swap(a, b);
           if (side == 1) glo *= 0.5;
           side = 1;
         } else {
@@ -189,7 +193,7 @@ void ShipSimulation::step() {
     counters_.far_conflicts += static_cast<long>(cs.far_conflicts);
     s = a.state;
     forces_ = a.forces;
-    eval_ = std::move(a.eval);
+    std::swap(eval_, a.eval);   // (a.eval's buffers serve the next advance)
     if (cs.breaks > 0 || cs.cleared_nodes > 0) {
       clock.restart();
       reevaluate(s);

@@ -33,6 +33,147 @@ void append_line(std::vector<Vec2>& out, const Vec2& a, const Vec2& b, double sp
   for (int k = 0; k < n; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / n));
 }
 
+// The exact tests of remove_wedge, narrowed (same answers, fewer edges).
+//  - inside(p) == inside_convex(D, p).  D's vertices lie on the boundary of
+//    the convex hull S of its two disks (or on its one circle), so D lies in
+//    S, and S shrunk by the largest sagitta of D's chords lies in D.  With
+//    f(p) = min over lambda of |p - c(lambda)| - r(lambda) (centre and radius
+//    interpolated between the disks: S is the union of those disks), a point
+//    with f > 1e-6 is outside D by more than 1e-6 m, one with
+//    f < -(sagitta + 1e-6) inside D by more than 1e-6 m: every edge test
+//    gives the same sign there, far beyond rounding.  Between the two (and
+//    when D has an edge shorter than 1 mm) the plain test over all edges runs.
+//  - edges(a, b) lists, ascending, the edges of D whose box (inflated by
+//    1e-6 m) meets the box of a -> b: the only ones an exact intersection
+//    test can find crossing it (a uniform grid of D's box; all edges for a
+//    long a -> b).  Tested in ascending order, they give the crossings in the
+//    plain loop's order.
+class WedgeIndex {
+ public:
+  WedgeIndex(const std::vector<Vec2>& D, const Vec2& c1, double r1, const Vec2& c2, double r2,
+             double spacing)
+      : D_(D) {
+    const double dist = (c2 - c1).norm();
+    if (dist < spacing || dist + std::min(r1, r2) <= std::max(r1, r2)) {
+      // the one circle of wedge_polygon
+      single_ = true;
+      c1_ = r1 >= r2 ? c1 : c2;
+      r1_ = std::max(r1, r2);
+      if (dist < spacing) { c1_ = 0.5 * (c1 + c2); r1_ = std::max(r1, r2) + 0.5 * dist; }
+      rmin_ = r1_;
+    } else {
+      c1_ = c1; r1_ = r1; c2_ = c2; r2_ = r2;
+      rmin_ = std::min(r1, r2);
+    }
+    const std::size_t N = D_.size();
+    double lmax = 0, lmin = 1e300;
+    for (const Vec2& p : D_) box_.expand(p);
+    for (std::size_t e = 0; e < N; ++e) {
+      const double l = (D_[(e + 1) % N] - D_[e]).norm();
+      lmax = std::max(lmax, l);
+      lmin = std::min(lmin, l);
+    }
+    // sagitta of a chord of length L on a circle of radius r: <= L^2 / (4 r)
+    sagitta_ = lmax * lmax / (4 * rmin_) + 1e-9;
+    certified_ = lmin >= 1e-3 && rmin_ > 0;
+    // edge grid, cells about two spacings wide
+    box_.inflate(1e-6);
+    h_ = std::max(2 * spacing, 1e-3);
+    nx_ = std::max(1L, static_cast<long>(std::ceil((box_.hi.x() - box_.lo.x()) / h_)));
+    ny_ = std::max(1L, static_cast<long>(std::ceil((box_.hi.y() - box_.lo.y()) / h_)));
+    if (nx_ * ny_ > 40000) { nx_ = ny_ = 0; return; }   // (a huge wedge: plain loops)
+    start_.assign(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
+    auto cells = [&](std::size_t e, long& i0, long& i1, long& k0, long& k1) {
+      const Vec2& p = D_[e];
+      const Vec2& q = D_[(e + 1) % N];
+      cell_range(std::min(p.x(), q.x()) - 1e-6, std::max(p.x(), q.x()) + 1e-6,
+                 std::min(p.y(), q.y()) - 1e-6, std::max(p.y(), q.y()) + 1e-6, i0, i1, k0, k1);
+    };
+    for (std::size_t e = 0; e < N; ++e) {
+      long i0, i1, k0, k1;
+      cells(e, i0, i1, k0, k1);
+      for (long k = k0; k <= k1; ++k)
+        for (long i = i0; i <= i1; ++i) ++start_[static_cast<std::size_t>(k * nx_ + i) + 1];
+    }
+    for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    list_.resize(start_.back());
+    std::vector<std::uint32_t> at(start_.begin(), start_.end() - 1);
+    for (std::size_t e = 0; e < N; ++e) {   // ascending e in every cell
+      long i0, i1, k0, k1;
+      cells(e, i0, i1, k0, k1);
+      for (long k = k0; k <= k1; ++k)
+        for (long i = i0; i <= i1; ++i)
+          list_[at[static_cast<std::size_t>(k * nx_ + i)]++] = static_cast<std::uint32_t>(e);
+    }
+  }
+
+  bool inside(const Vec2& p) const {
+    if (p.x() < box_.lo.x() || p.x() > box_.hi.x() || p.y() < box_.lo.y() || p.y() > box_.hi.y())
+      return false;   // inside_convex needs p strictly inside D, so inside its box
+    if (certified_) {
+      const double f = shape_distance(p);
+      if (f > 1e-6) return false;
+      if (f < -(sagitta_ + 1e-6)) return true;
+    }
+    return inside_convex(D_, p);
+  }
+
+  // the candidate edges for a -> b, ascending, into `out`
+  void edges(const Vec2& a, const Vec2& b, std::vector<std::uint32_t>& out) const {
+    out.clear();
+    const std::size_t N = D_.size();
+    const double x0 = std::min(a.x(), b.x()) - 1e-6, x1 = std::max(a.x(), b.x()) + 1e-6;
+    const double y0 = std::min(a.y(), b.y()) - 1e-6, y1 = std::max(a.y(), b.y()) + 1e-6;
+    if (x1 < box_.lo.x() || x0 > box_.hi.x() || y1 < box_.lo.y() || y0 > box_.hi.y()) return;
+    long i0, i1, k0, k1;
+    if (nx_ == 0 || !cell_range(x0, x1, y0, y1, i0, i1, k0, k1) || (i1 - i0 + 1) * (k1 - k0 + 1) > 16) {
+      for (std::size_t e = 0; e < N; ++e) out.push_back(static_cast<std::uint32_t>(e));
+      return;
+    }
+    for (long k = k0; k <= k1; ++k)
+      for (long i = i0; i <= i1; ++i) {
+        const std::size_t c = static_cast<std::size_t>(k * nx_ + i);
+        out.insert(out.end(), list_.begin() + start_[c], list_.begin() + start_[c + 1]);
+      }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+
+ private:
+  // clamps the box's cell range to the grid; false if it misses the grid
+  bool cell_range(double x0, double x1, double y0, double y1, long& i0, long& i1, long& k0,
+                  long& k1) const {
+    i0 = std::max(0L, static_cast<long>(std::floor((x0 - box_.lo.x()) / h_)));
+    i1 = std::min(nx_ - 1, static_cast<long>(std::floor((x1 - box_.lo.x()) / h_)));
+    k0 = std::max(0L, static_cast<long>(std::floor((y0 - box_.lo.y()) / h_)));
+    k1 = std::min(ny_ - 1, static_cast<long>(std::floor((y1 - box_.lo.y()) / h_)));
+    return i0 <= i1 && k0 <= k1;
+  }
+
+  // min over lambda in [0, 1] of |p - c(lambda)| - r(lambda) (convex in lambda)
+  double shape_distance(const Vec2& p) const {
+    if (single_) return (p - c1_).norm() - r1_;
+    const Vec2 u = c2_ - c1_;
+    const double L = u.norm();
+    const Vec2 uh = u / L;
+    const Vec2 w = p - c1_;
+    const double along = w.dot(uh), h = std::abs(cross(uh, w));
+    const double k = (r2_ - r1_) / L;   // |k| < 1: neither disk holds the other
+    double lam = (along + k * h / std::sqrt(std::max(1e-300, 1 - k * k))) / L;
+    lam = std::clamp(lam, 0.0, 1.0);
+    return (w - lam * u).norm() - (r1_ + lam * (r2_ - r1_));
+  }
+
+  const std::vector<Vec2>& D_;
+  bool single_ = false, certified_ = false;
+  Vec2 c1_{0, 0}, c2_{0, 0};
+  double r1_ = 0, r2_ = 0, rmin_ = 0, sagitta_ = 0;
+  Box2 box_;
+  double h_ = 1;
+  long nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> start_, list_;
+};
+
 struct Crossing {
   std::size_t seg;   // window segment index (window[seg] -> window[seg+1])
   double t;          // along the ice segment
@@ -79,6 +220,9 @@ double remove_wedge(IceEdge& edge, IceEdge::NodeId start, const Vec2& c1, double
   Box2 dbox;
   for (const Vec2& p : D) dbox.expand(p);
 
+  const WedgeIndex index(D, c1, r1, c2, r2, spacing);
+  std::vector<std::uint32_t> near_edges;
+
   // segments that touch D (exact test after the broadphase)
   std::vector<NodeId> cand;
   edge.query_segments(dbox, cand);
@@ -86,8 +230,9 @@ double remove_wedge(IceEdge& edge, IceEdge::NodeId start, const Vec2& c1, double
     const NodeId nx = edge.next(id);
     if (nx == IceEdge::kNone) return false;
     const Vec2 a = edge.position(id), b = edge.position(nx);
-    if (inside_convex(D, a) || inside_convex(D, b)) return true;
-    for (std::size_t e = 0; e < N; ++e) {
+    if (index.inside(a) || index.inside(b)) return true;
+    index.edges(a, b, near_edges);
+    for (std::uint32_t e : near_edges) {
       const Vec2 p = D[e], q = D[(e + 1) % N];
       const double d1 = cross(q - p, a - p), d2 = cross(q - p, b - p);
       const double d3 = cross(b - a, p - a), d4 = cross(b - a, q - a);
@@ -118,7 +263,7 @@ double remove_wedge(IceEdge& edge, IceEdge::NodeId start, const Vec2& c1, double
   std::vector<NodeId> win(back.rbegin(), back.rend());
   win.push_back(start);
   win.insert(win.end(), fwd.begin(), fwd.end());
-  if (inside_convex(D, edge.position(win.front())) || inside_convex(D, edge.position(win.back())))
+  if (index.inside(edge.position(win.front())) || index.inside(edge.position(win.back())))
     return 0;  // the edge ends inside the wedge: leave it (cannot happen far from the ends)
 
   // crossings of window segments with D's boundary, in edge order
@@ -127,7 +272,8 @@ double remove_wedge(IceEdge& edge, IceEdge::NodeId start, const Vec2& c1, double
     if (!is_hit(win[i])) continue;
     const Vec2 a = edge.position(win[i]), bb = edge.position(win[i + 1]);
     const Vec2 d = bb - a;
-    for (std::size_t e = 0; e < N; ++e) {
+    index.edges(a, bb, near_edges);
+    for (std::uint32_t e : near_edges) {
       const Vec2 p = D[e], q = D[(e + 1) % N];
       const Vec2 ed = q - p;
       const double den = cross(d, ed);

@@ -13,6 +13,11 @@ namespace levelice {
 // Bullet is single precision here: leaf boxes are inflated by a margin that
 // covers float rounding of coordinates up to ~100 km (ulp 8 mm at 1e5 m).
 static constexpr double kLeafMargin = 0.02;
+// A leaf box is made this much larger again when it has to change, and left
+// alone while the segment's box stays inside it (Box2D's fat boxes): nodes
+// moved by clearing or split off by refinement rarely need a tree update.
+// Queries are conservative either way (every user tests exactly after).
+static constexpr double kLeafFat = 0.05;
 
 struct IceEdge::Index {
   btDbvt tree;
@@ -121,6 +126,8 @@ void IceEdge::update_leaf(NodeId id) {
   b.expand(nodes_[nx].p);
   b.inflate(kLeafMargin);
   btDbvtNode*& leaf = index_->leaf[id];
+  if (leaf && leaf->volume.Contain(volume_of(b))) return;
+  b.inflate(kLeafFat);
   if (leaf) {
     btDbvtVolume v = volume_of(b);
     index_->tree.update(leaf, v);

@@ -44,18 +44,23 @@ std::size_t IceSheet::prepare(const Hull& hull, const Pose2& pose, double margin
 }
 
 IceEvaluation IceSheet::evaluate(const Hull& hull, const Pose2& pose, const Twist2& nu) const {
-  Clock::time_point t = start(timing_);
   IceEvaluation e;
+  evaluate(hull, pose, nu, e);
+  return e;
+}
+
+void IceSheet::evaluate(const Hull& hull, const Pose2& pose, const Twist2& nu,
+                        IceEvaluation& e) const {
+  Clock::time_point t = start(timing_);
   const long rebuilds = cache_.rebuilds();
-  e.contacts = find_contacts(edge_, hull, pose, cache_);
+  find_contacts(edge_, hull, pose, cache_, e.contacts);
   lap(timing_, t, profile_.contacts_s);
-  e.loads = evaluate_icebreaking(model_, hull, edge_, e.contacts, pose, nu, drift_E);
+  evaluate_icebreaking(model_, hull, edge_, e.contacts, pose, nu, drift_E, e.loads);
   lap(timing_, t, profile_.loads_s);
   ++profile_.evaluations;
   profile_.tested_nodes += static_cast<long>(e.contacts.candidates);
   profile_.cache_rebuilds += cache_.rebuilds() - rebuilds;
   profile_.contact_nodes += static_cast<long>(e.contacts.nodes_in_contact());
-  return e;
 }
 
 CommitStats IceSheet::commit(const Hull& hull, const IceEvaluation& eval, const Pose2& pose,

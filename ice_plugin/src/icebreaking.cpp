@@ -3,6 +3,7 @@
 #include "levelice/ice/icebreaking.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <numbers>
@@ -47,9 +48,13 @@ template <class IsInside>
 void build_zones(const IceEdge& edge, const Hull& hull, const PoseFrame& fr,
                  const std::vector<IceEdge::NodeId>& inside, const IsInside& is_inside,
                  ContactSet& out) {
+  std::size_t nz = 0;
   for (IceEdge::NodeId id : inside) {
     if (is_inside(edge.prev(id))) continue;
-    ContactZone z;
+    if (nz == out.zones.size()) out.zones.emplace_back();
+    ContactZone& z = out.zones[nz++];
+    z.nodes.clear();
+    z.path_B.clear();
     const IceEdge::NodeId before = edge.prev(id);
     IceEdge::NodeId last = id;
     for (IceEdge::NodeId k = id; is_inside(k); k = edge.next(k)) {
@@ -64,8 +69,8 @@ void build_zones(const IceEdge& edge, const Hull& hull, const PoseFrame& fr,
     if (after != IceEdge::kNone)
       z.path_B.push_back(waterline_crossing(hull, fr.to_body(edge.position(after)),
                                             fr.to_body(edge.position(last))));
-    out.zones.push_back(std::move(z));
   }
+  out.zones.resize(nz);
 }
 
 constexpr double kCacheSlack = 1e-6;  // m, allowance for rounding in the cache's bounds
@@ -187,13 +192,19 @@ void ContactCache::rebuild(const IceEdge& edge, const Hull& hull, const Pose2& p
 
 ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose,
                          ContactCache& cache) {
+  ContactSet out;
+  find_contacts(edge, hull, pose, cache, out);
+  return out;
+}
+
+void find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose, ContactCache& cache,
+                   ContactSet& out) {
   cache.follow(edge);
   double delta = cache.valid_ ? cache.bound(pose) : 0;
   if (!cache.valid_ || delta >= 0.5 * cache.margin_) {
     cache.rebuild(edge, hull, pose);
     delta = cache.bound(pose);
   }
-  ContactSet out;
   const PoseFrame fr(pose);
   std::vector<IceEdge::NodeId>& inside = cache.inside_;
   inside.clear();
@@ -228,7 +239,6 @@ ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pos
     return id != IceEdge::kNone && cache.in_stamp_[id] == cache.in_count_;
   };
   build_zones(edge, hull, fr, inside, is_inside, out);
-  return out;
 }
 
 // -- contact area -------------------------------------------------------------
@@ -268,13 +278,26 @@ struct SegmentAccumulator {
   double area = 0, area_s = 0, depth = 0, s_lo = 1e300, s_hi = -1e300;
 };
 
+// The segments a zone touches, in the order first touched (a few: kept on
+// the stack, more spill into a vector).
 struct ZoneAccumulator {
-  std::vector<SegmentAccumulator> acc;
+  static constexpr std::size_t kFixed = 48;
+  std::array<SegmentAccumulator, kFixed> fixed;
+  std::size_t n = 0;
+  std::vector<SegmentAccumulator> extra;
+  void clear() { n = 0; extra.clear(); }
   SegmentAccumulator& at(std::size_t j) {
-    for (auto& a : acc)
+    for (std::size_t i = 0; i < n; ++i)
+      if (fixed[i].segment == j) return fixed[i];
+    for (auto& a : extra)
       if (a.segment == j) return a;
-    acc.push_back({j});
-    return acc.back();
+    if (n < kFixed) { fixed[n] = SegmentAccumulator{j}; return fixed[n++]; }
+    extra.push_back({j});
+    return extra.back();
+  }
+  template <class F> void for_each(F&& f) const {
+    for (std::size_t i = 0; i < n; ++i) f(fixed[i]);
+    for (const auto& a : extra) f(a);
   }
 };
 
@@ -369,16 +392,33 @@ double opening_angle(const IceEdge& edge, IceEdge::NodeId centre, double radius,
 IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge& edge,
                               const ContactSet& contacts, const Pose2& pose, const Twist2& nu,
                               const Vec2& ice_velocity_E) {
+  IceLoads out;
+  evaluate_icebreaking(model, hull, edge, contacts, pose, nu, ice_velocity_E, out);
+  return out;
+}
+
+void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge& edge,
+                          const ContactSet& contacts, const Pose2& pose, const Twist2& nu,
+                          const Vec2& ice_velocity_E, IceLoads& out) {
   const IceProperties& ice = model.ice;
   const double h = ice.thickness;
   const Vec2 v_ice_B = pose.rotate_to_body(ice_velocity_E);
   const PoseFrame fr(pose);
-  IceLoads out;
-  out.zones.reserve(contacts.zones.size());
+  out.tau = Vec3::Zero();
+  out.area = 0;
+  out.zones.resize(contacts.zones.size());
   ZoneAccumulator za;
-  for (const ContactZone& zone : contacts.zones) {
-    ZoneLoad zl;
-    za.acc.clear();
+  for (std::size_t kz = 0; kz < contacts.zones.size(); ++kz) {
+    const ContactZone& zone = contacts.zones[kz];
+    // a fresh ZoneLoad that keeps its segments' buffer
+    ZoneLoad& zl = out.zones[kz];
+    {
+      std::vector<SegmentLoad> buffer = std::move(zl.segments);
+      buffer.clear();
+      zl = ZoneLoad{};
+      zl.segments = std::move(buffer);
+    }
+    za.clear();
     std::size_t j_next = zone.path_B.empty() ? 0 : hull.nearest_segment(zone.path_B[0]);
     for (std::size_t k = 0; k + 1 < zone.path_B.size(); ++k) {
       const std::size_t j0 = j_next;
@@ -386,8 +426,8 @@ IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const Ice
       integrate_split(hull, h, zone.path_B[k], zone.path_B[k + 1], j0, j_next, 0, za);
     }
 
-    for (const SegmentAccumulator& a : za.acc) {
-      if (a.area <= 0) continue;
+    za.for_each([&](const SegmentAccumulator& a) {
+      if (a.area <= 0) return;
       const HullSegment& sg = hull.segment(a.segment);
       SegmentLoad sl;
       sl.segment = a.segment;
@@ -414,7 +454,7 @@ IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const Ice
       zl.force_B += sl.force_B;
       zl.moment += cross(sl.point_B, sl.force_B);
       zl.segments.push_back(sl);
-    }
+    });
 
     // wedge: icebreaking radius at the first and last contact nodes (Eq. 1)
     const Vec2 first_B = fr.to_body(edge.position(zone.nodes.front()));
@@ -433,9 +473,7 @@ IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const Ice
     out.tau(1) += zl.force_B.y();
     out.tau(2) += zl.moment;
     out.area += zl.area;
-    out.zones.push_back(std::move(zl));
   }
-  return out;
 }
 
 }  // namespace levelice

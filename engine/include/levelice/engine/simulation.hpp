@@ -133,7 +133,8 @@ class ShipSimulation {
     bool converged = true;
     double residual = 0;
   };
-  Advance advance(const KinematicState& s, const ControlState& c, double h) const;
+  /// Advances s by h into `a` (whose buffers are reused).
+  void advance(const KinematicState& s, const ControlState& c, double h, Advance& a) const;
   void reevaluate(KinematicState& s);
   void check_finite(const KinematicState& s, const ForceBuffers& f) const;
 
@@ -144,6 +145,7 @@ class ShipSimulation {
   KinematicState state_;
   ForceBuffers forces_;
   IceEvaluation eval_;
+  Advance adv_a_, adv_b_;   // the step's trial advances (buffers reused from step to step)
   ControlState controls_;
   std::optional<ControlState> override_;
   StepStats last_;

@@ -55,6 +55,8 @@ class IceSheet {
   std::size_t prepare(const Hull& hull, const Pose2& pose, double margin);
   /// Pure: contacts and loads at (pose, nu).
   IceEvaluation evaluate(const Hull& hull, const Pose2& pose, const Twist2& nu) const;
+  /// Same, into `out` (its buffers are reused: no allocation once warm).
+  void evaluate(const Hull& hull, const Pose2& pose, const Twist2& nu, IceEvaluation& out) const;
   /// Commits bending failures and clears crushed ice; the breaks are
   /// appended to the log (see take_breaks()).
   CommitStats commit(const Hull& hull, const IceEvaluation& eval, const Pose2& pose,

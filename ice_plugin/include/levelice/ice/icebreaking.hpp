@@ -94,7 +94,7 @@ class ContactCache {
   long tested() const { return tested_; }   ///< nodes tested against the hull, in all
 
  private:
-  friend ContactSet find_contacts(const IceEdge&, const Hull&, const Pose2&, ContactCache&);
+  friend void find_contacts(const IceEdge&, const Hull&, const Pose2&, ContactCache&, ContactSet&);
   void rebuild(const IceEdge& edge, const Hull& hull, const Pose2& pose);
   double bound(const Pose2& pose) const;
   struct Entry { double d; IceEdge::NodeId id; };
@@ -117,6 +117,9 @@ class ContactCache {
 /// find_contacts through a cache (same result; see ContactCache).
 ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose,
                          ContactCache& cache);
+/// Same, into `out` (its buffers are reused: no allocation once warm).
+void find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose, ContactCache& cache,
+                   ContactSet& out);
 
 /// The hull's box in E at `pose`.
 Box2 hull_box_earth(const Hull& hull, const Pose2& pose);
@@ -179,6 +182,10 @@ struct IceModel {
 IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge& edge,
                               const ContactSet& contacts, const Pose2& pose, const Twist2& nu,
                               const Vec2& ice_velocity_E = Vec2::Zero());
+/// Same, into `out` (its buffers are reused: no allocation once warm).
+void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge& edge,
+                          const ContactSet& contacts, const Pose2& pose, const Twist2& nu,
+                          const Vec2& ice_velocity_E, IceLoads& out);
 
 /// Eq. 3-4 as printed: contact area of a triangular penetration of depth Lc
 /// over a hull segment of length Lh with slope phi, ice thickness h.
