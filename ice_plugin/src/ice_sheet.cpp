@@ -36,7 +36,7 @@ std::size_t IceSheet::prepare(const Hull& hull, const Pose2& pose, double margin
   Box2 box = hull_box_earth(hull, pose);
   box.inflate(margin);
   const std::size_t added = edge_.refine(box);
-  cache_.follow(edge_);
+  cache_.follow(edge_, hull);
   edge_.clear_edit_log();
   lap(timing_, t, profile_.refine_s);
   profile_.refined_nodes += static_cast<long>(added);
@@ -68,7 +68,7 @@ CommitStats IceSheet::commit(const Hull& hull, const IceEvaluation& eval, const 
   Clock::time_point t = start(timing_);
   const CommitStats st = commit_step(edge_, hull, eval.contacts, eval.loads, pose, nu, time,
                                      &breaks_, drift_E);
-  cache_.follow(edge_);
+  cache_.follow(edge_, hull);
   edge_.clear_edit_log();
   lap(timing_, t, profile_.commit_s);
   ++profile_.commits;

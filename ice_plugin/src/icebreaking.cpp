@@ -111,19 +111,76 @@ ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pos
 
 // -- the contact cache ----------------------------------------------------------
 
-void ContactCache::follow(const IceEdge& edge) {
+void ContactCache::grow(std::size_t pool) {
+  if (gen_.size() >= pool) return;
+  gen_.resize(pool, 0);
+  visit_.resize(pool, 0);
+  in_stamp_.resize(pool, 0);
+}
+
+std::uint32_t ContactCache::next_visit() {
+  if (++visit_stamp_ == 0) {   // wrapped: start the stamps again
+    std::fill(visit_.begin(), visit_.end(), 0);
+    visit_stamp_ = 1;
+  }
+  return visit_stamp_;
+}
+
+bool ContactCache::classify(const IceEdge& edge, const Hull& hull, IceEdge::NodeId id, double& d,
+                            bool& in) const {
+  const Vec2 p = ref_frame_.to_body(edge.position(id));
+  // distance to the hull's box first: most nodes are farther than M
+  const Box2& hb = hull.bounds();
+  const double bx = std::max({hb.lo.x() - p.x(), p.x() - hb.hi.x(), 0.0});
+  const double by = std::max({hb.lo.y() - p.y(), p.y() - hb.hi.y(), 0.0});
+  if (bx * bx + by * by > margin_ * margin_) return false;
+  const std::size_t j = hull.nearest_segment(p, &d);
+  // the side, from the pseudonormal at the nearest point (the outward
+  // normal of the segment, or the bisector at a node), where it is
+  // unambiguous
+  in = false;
+  if (d > 4 * kCacheSlack) {
+    const HullSegment& sg = hull.segment(j);
+    const double along = (p - sg.a).dot(sg.t);
+    if (along <= 0) in = (p - sg.a).dot(hull.bisector(j)) > 0;
+    else if (along >= sg.length) in = (p - sg.b).dot(hull.bisector((j + 1) % hull.size())) > 0;
+    else in = (p - sg.a).dot(sg.n) < 0;
+  }
+  if (!in && d > margin_) return false;   // inside nodes are all kept, however deep
+  // side undecided (on the waterline): tested at every search
+  d = d > 4 * kCacheSlack ? d - kCacheSlack : -1.0;
+  return true;
+}
+
+void ContactCache::follow(const IceEdge& edge, const Hull& hull) {
   if (!valid_) { seen_ = edge.edit_count(); return; }
   if (seen_ < edge.edit_log_start()) { valid_ = false; return; }   // edits lost: rebuild
   const std::vector<IceEdge::NodeId>& log = edge.edit_log();
-  for (std::size_t k = static_cast<std::size_t>(seen_ - edge.edit_log_start()); k < log.size(); ++k) {
-    const IceEdge::NodeId id = log[k];
-    if (id >= mark_.size()) { mark_.resize(edge.pool_size(), 0); visit_.resize(edge.pool_size(), 0); }
-    if (mark_[id] == 2) continue;
-    mark_[id] = 2;   // an entry of it in near_ is stale from now on
-    fresh_.push_back(id);
-  }
+  const std::size_t from = static_cast<std::size_t>(seen_ - edge.edit_log_start());
   seen_ = edge.edit_count();
-  if (fresh_.size() > 512) valid_ = false;
+  if (from >= log.size()) return;
+  grow(edge.pool_size());
+  // each edited node once, at its present position: older entries go stale
+  const std::uint32_t stamp = next_visit();
+  edited_.clear();
+  for (std::size_t k = from; k < log.size(); ++k) {
+    const IceEdge::NodeId id = log[k];
+    if (visit_[id] == stamp) continue;
+    visit_[id] = stamp;
+    edited_.push_back(id);
+  }
+  auto by_d = [](const Entry& a, const Entry& b) { return a.d != b.d ? a.d < b.d : a.id < b.id; };
+  for (IceEdge::NodeId id : edited_) {
+    ++gen_[id];
+    ++stale_;   // (at most one entry of it was current)
+    double d;
+    bool in;
+    if (!edge.alive(id) || !classify(edge, hull, id, d, in)) continue;
+    const Entry e{d, id, gen_[id]};
+    if (in) inner_.push_back(e);
+    else added_.insert(std::upper_bound(added_.begin(), added_.end(), e, by_d), e);
+  }
+  if (stale_ > 512 || added_.size() > 512) valid_ = false;
 }
 
 double ContactCache::bound(const Pose2& p) const {
@@ -132,53 +189,26 @@ double ContactCache::bound(const Pose2& p) const {
 }
 
 void ContactCache::rebuild(const IceEdge& edge, const Hull& hull, const Pose2& pose) {
-  for (const Entry& e : near_) if (e.id < mark_.size()) mark_[e.id] = 0;
-  for (const Entry& e : inner_) if (e.id < mark_.size()) mark_[e.id] = 0;
-  for (IceEdge::NodeId id : fresh_) if (id < mark_.size()) mark_[id] = 0;
   near_.clear();
+  added_.clear();
   inner_.clear();
-  fresh_.clear();
-  mark_.resize(edge.pool_size(), 0);
-  visit_.resize(edge.pool_size(), 0);
-  in_stamp_.resize(edge.pool_size(), 0);
-  if (++visit_stamp_ == 0) {   // wrapped: start the stamps again
-    std::fill(visit_.begin(), visit_.end(), 0);
-    visit_stamp_ = 1;
-  }
+  stale_ = 0;
+  grow(edge.pool_size());
+  const std::uint32_t stamp = next_visit();
   ref_ = pose;
+  ref_frame_ = PoseFrame(pose);
   rho_ = hull.radius() + margin_;
   seen_ = edge.edit_count();
-  const PoseFrame fr(pose);
   Box2 box = hull_box_earth(hull, pose);
   box.inflate(margin_ + 1e-3);
   edge.query_segments_unsorted(box, segments_);
-  const Box2& hb = hull.bounds();
   auto consider = [&](IceEdge::NodeId id) {
-    if (visit_[id] == visit_stamp_) return;
-    visit_[id] = visit_stamp_;
-    const Vec2 p = fr.to_body(edge.position(id));
-    // distance to the hull's box first: most nodes are farther than M
-    const double bx = std::max({hb.lo.x() - p.x(), p.x() - hb.hi.x(), 0.0});
-    const double by = std::max({hb.lo.y() - p.y(), p.y() - hb.hi.y(), 0.0});
-    if (bx * bx + by * by > margin_ * margin_) return;
-    double d = 0;
-    const std::size_t j = hull.nearest_segment(p, &d);
-    // the side, from the pseudonormal at the nearest point (the outward
-    // normal of the segment, or the bisector at a node), where it is
-    // unambiguous; nodes nearer than that are tested anyway
-    bool in = false;
-    if (d > 4 * kCacheSlack) {
-      const HullSegment& sg = hull.segment(j);
-      const double along = (p - sg.a).dot(sg.t);
-      if (along <= 0) in = (p - sg.a).dot(hull.bisector(j)) > 0;
-      else if (along >= sg.length) in = (p - sg.b).dot(hull.bisector((j + 1) % hull.size())) > 0;
-      else in = (p - sg.a).dot(sg.n) < 0;
-    }
-    if (!in && d > margin_) return;   // inside nodes are all kept, however deep
-    // side undecided (on the waterline): tested at every search
-    const double d_lb = d > 4 * kCacheSlack ? d - kCacheSlack : -1.0;
-    (in ? inner_ : near_).push_back({d_lb, id});
-    mark_[id] = 1;
+    if (visit_[id] == stamp) return;
+    visit_[id] = stamp;
+    double d;
+    bool in;
+    if (!classify(edge, hull, id, d, in)) return;
+    (in ? inner_ : near_).push_back({d, id, gen_[id]});
   };
   for (IceEdge::NodeId id : segments_) {
     consider(id);
@@ -199,7 +229,7 @@ ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pos
 
 void find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose, ContactCache& cache,
                    ContactSet& out) {
-  cache.follow(edge);
+  cache.follow(edge, hull);
   double delta = cache.valid_ ? cache.bound(pose) : 0;
   if (!cache.valid_ || delta >= 0.5 * cache.margin_) {
     cache.rebuild(edge, hull, pose);
@@ -213,19 +243,21 @@ void find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose, Con
     ++tested;
     if (hull.contains(fr.to_body(edge.position(id)))) inside.push_back(id);
   };
-  // near the waterline at the rebuild, or outside: tested if they can have
-  // come in; farther inside than the pose can have moved: inside still
+  // outside (or on the waterline) at the rebuild: tested if they can have
+  // come in; inside deeper than the pose can have moved: inside still
   for (const ContactCache::Entry& e : cache.near_) {
     if (e.d > delta) break;
-    if (cache.mark_[e.id] == 1) test(e.id);   // (2: edited since, tested below)
+    if (cache.gen_[e.id] == e.gen) test(e.id);
+  }
+  for (const ContactCache::Entry& e : cache.added_) {
+    if (e.d > delta) break;
+    if (cache.gen_[e.id] == e.gen) test(e.id);
   }
   for (const ContactCache::Entry& e : cache.inner_) {
-    if (cache.mark_[e.id] != 1) continue;
+    if (cache.gen_[e.id] != e.gen) continue;
     if (e.d > delta) inside.push_back(e.id);
     else test(e.id);
   }
-  for (IceEdge::NodeId id : cache.fresh_)
-    if (edge.alive(id)) test(id);
   cache.tested_ += tested;
   out.candidates = static_cast<std::size_t>(tested);
   std::sort(inside.begin(), inside.end());
@@ -233,10 +265,9 @@ void find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose, Con
     std::fill(cache.in_stamp_.begin(), cache.in_stamp_.end(), 0);
     cache.in_count_ = 1;
   }
-  if (cache.in_stamp_.size() < edge.pool_size()) cache.in_stamp_.resize(edge.pool_size(), 0);
   for (IceEdge::NodeId id : inside) cache.in_stamp_[id] = cache.in_count_;
   auto is_inside = [&](IceEdge::NodeId id) {
-    return id != IceEdge::kNone && cache.in_stamp_[id] == cache.in_count_;
+    return id != IceEdge::kNone && id < cache.in_stamp_.size() && cache.in_stamp_[id] == cache.in_count_;
   };
   build_zones(edge, hull, fr, inside, is_inside, out);
 }

@@ -71,24 +71,25 @@ ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pos
 ///
 /// Design note.  A rebuild at pose P0 queries the broadphase with the hull's
 /// box inflated by the margin M and keeps every node within M of the hull
-/// (in the body frame at P0), with d = its distance to the waterline (0
-/// inside), sorted by d, and which side it is on.  At a later pose P a
-/// node's body-frame position
-/// has moved by at most  delta = |x - x0| + |psi - psi0| (rho + |x - x0|)
+/// (in the body frame at P0), with d = its distance to the waterline,
+/// sorted by d, and which side it is on.  At a later pose P a node's
+/// body-frame position has moved by at most  delta = |x - x0| + |psi - psi0| (rho + |x - x0|)
 /// (rho = hull radius + M bounds its distance from the ship's origin), so a
 /// node farther than delta from the hull at P0 cannot be inside at P, and a
 /// node not kept (farther than M) cannot either while delta < M; a node
 /// inside deeper than delta is still inside.  A search tests the kept nodes
-/// with d <= delta, and the nodes edited since the
-/// rebuild (read from the edge's edit log); it rebuilds once delta reaches
-/// M/2 or the edits pile up.  Both bounds carry a 1e-6 m allowance for
+/// with d <= delta.  Nodes edited since the rebuild (read from the edge's
+/// edit log) are classified the same way, at the rebuild's pose, and their
+/// older entries dropped; a search rebuilds once delta reaches M/2 or stale
+/// entries pile up.  Both bounds carry a 1e-6 m allowance for
 /// rounding, so the contact set is exactly find_contacts' (same nodes,
 /// same zones in the same order, same paths).
 class ContactCache {
  public:
   explicit ContactCache(double margin_m = 0.5) : margin_(margin_m) {}
-  /// Reads the edge's edit log up to now (cheap; searches do it too).
-  void follow(const IceEdge& edge);
+  /// Reads the edge's edit log up to now and classifies the edited nodes
+  /// (cheap; searches do it too).
+  void follow(const IceEdge& edge, const Hull& hull);
   void reset() { valid_ = false; }
   long rebuilds() const { return rebuilds_; }
   long tested() const { return tested_; }   ///< nodes tested against the hull, in all
@@ -97,21 +98,27 @@ class ContactCache {
   friend void find_contacts(const IceEdge&, const Hull&, const Pose2&, ContactCache&, ContactSet&);
   void rebuild(const IceEdge& edge, const Hull& hull, const Pose2& pose);
   double bound(const Pose2& pose) const;
-  struct Entry { double d; IceEdge::NodeId id; };
+  // distance to the waterline and side at the rebuild's pose; false: farther out than M
+  bool classify(const IceEdge& edge, const Hull& hull, IceEdge::NodeId id, double& d, bool& in) const;
+  struct Entry { double d; IceEdge::NodeId id; std::uint32_t gen; };
   double margin_, rho_ = 0;
   bool valid_ = false;
   Pose2 ref_;
-  std::vector<Entry> near_;                 // outside (or on the waterline), sorted by d
-  std::vector<Entry> inner_;                // inside, farther than 4e-6 m from the waterline
-  std::vector<IceEdge::NodeId> fresh_;      // edited since the rebuild: always tested
-  std::vector<std::uint8_t> mark_;          // per node id: 0 not kept, 1 in near_, 2 in fresh_
-  std::vector<std::uint32_t> visit_;        // per node id: last rebuild that looked at it
+  PoseFrame ref_frame_;
+  std::vector<Entry> near_;     // outside (or on the waterline) at the rebuild, sorted by d
+  std::vector<Entry> added_;    // the same for nodes edited since, sorted by d
+  std::vector<Entry> inner_;    // inside, farther than 4e-6 m from the waterline
+  std::vector<std::uint32_t> gen_;     // per node id: entries of an older generation are stale
+  std::vector<std::uint32_t> visit_;   // per node id: last pass that looked at it
   std::uint32_t visit_stamp_ = 0;
-  std::vector<std::uint32_t> in_stamp_;     // per node id: == in_count_ when inside now
+  std::vector<std::uint32_t> in_stamp_;  // per node id: == in_count_ when inside now
   std::uint32_t in_count_ = 0;
-  std::uint64_t seen_ = 0;                  // edits read from the edge's log
-  std::vector<IceEdge::NodeId> segments_, inside_;
+  std::uint64_t seen_ = 0;             // edits read from the edge's log
+  std::size_t stale_ = 0;              // stale entries in the lists
+  std::vector<IceEdge::NodeId> segments_, inside_, edited_;
   long rebuilds_ = 0, tested_ = 0;
+  void grow(std::size_t pool);
+  std::uint32_t next_visit();
 };
 
 /// find_contacts through a cache (same result; see ContactCache).
