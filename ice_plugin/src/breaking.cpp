@@ -242,8 +242,9 @@ double remove_wedge(IceEdge& edge, IceEdge::NodeId start, const Vec2& c1, double
   };
   std::vector<NodeId> hits;
   for (NodeId id : cand)
-    if (seg_hits_D(id)) hits.push_back(id);   // sorted (cand is)
+    if (seg_hits_D(id)) hits.push_back(id);
   if (hits.empty()) return 0;
+  std::sort(hits.begin(), hits.end());   // by id: for membership tests only
 
   // window: walk both ways from start until every hit segment is inside it
   std::vector<NodeId> back, fwd;  // back: nodes before start (nearest first)

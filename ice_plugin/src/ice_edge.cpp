@@ -1,4 +1,5 @@
-// Ice edge polyline with its btDbvt broadphase index.
+// Ice edge polyline with its btDbvt broadphase index (leaves: chunks of
+// consecutive segments; see the file comment of ice_edge.hpp).
 #include "levelice/ice/ice_edge.hpp"
 
 #include <BulletCollision/BroadphaseCollision/btDbvt.h>
@@ -10,26 +11,52 @@
 
 namespace levelice {
 
-// Bullet is single precision here: leaf boxes are inflated by a margin that
+// Bullet is single precision here: boxes are inflated by a margin that
 // covers float rounding of coordinates up to ~100 km (ulp 8 mm at 1e5 m).
 static constexpr double kLeafMargin = 0.02;
-// A leaf box is made this much larger again when it has to change, and left
-// alone while the segment's box stays inside it (Box2D's fat boxes): nodes
-// moved by clearing or split off by refinement rarely need a tree update.
-// Queries are conservative either way (every user tests exactly after).
-static constexpr double kLeafFat = 0.05;
+// A chunk's box is made this much larger when it has to grow, and left alone
+// while its segments stay inside it (Box2D's fat boxes).  Queries are
+// conservative either way: every user tests exactly after.
+static constexpr double kLeafFat = 0.1;
+// Chunks: built with kChunkBuild nodes, split in two past kChunkSplit.
+static constexpr std::uint32_t kChunkBuild = 32, kChunkSplit = 64;
 
 struct IceEdge::Index {
-  btDbvt tree;
-  std::vector<btDbvtNode*> leaf;  // per node id: leaf of segment id -> next
+  struct Chunk {
+    NodeId first = kNone;        // its nodes: first and the count - 1 that follow it
+    std::uint32_t count = 0;
+    btDbvtNode* leaf = nullptr;  // box of the chunk's segments (node -> next)
+  };
+  btDbvt tree;                        // one leaf per chunk
+  std::vector<Chunk> chunks;
+  std::vector<std::uint32_t> free_chunks;
+  btDbvt long_tree;                   // one leaf per segment longer than 1.5 spacing
+  std::vector<btDbvtNode*> long_leaf; // per node id
+
+  std::uint32_t new_chunk() {
+    if (!free_chunks.empty()) {
+      const std::uint32_t c = free_chunks.back();
+      free_chunks.pop_back();
+      return c;
+    }
+    chunks.emplace_back();
+    return static_cast<std::uint32_t>(chunks.size() - 1);
+  }
 };
 
 namespace {
+
 btDbvtVolume volume_of(const Box2& b) {
   return btDbvtVolume::FromMM(
       btVector3(static_cast<btScalar>(b.lo.x()), static_cast<btScalar>(b.lo.y()), btScalar(-1)),
       btVector3(static_cast<btScalar>(b.hi.x()), static_cast<btScalar>(b.hi.y()), btScalar(1)));
 }
+
+void* as_data(std::uint32_t v) { return reinterpret_cast<void*>(static_cast<std::uintptr_t>(v)); }
+std::uint32_t of_data(const void* p) {
+  return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(p));
+}
+
 }  // namespace
 
 IceEdge::IceEdge(const Vec2& from, const Vec2& to, double spacing)
@@ -48,12 +75,10 @@ IceEdge::~IceEdge() = default;
 
 IceEdge::IceEdge(const IceEdge& o)
     : spacing_(o.spacing_), nodes_(o.nodes_), free_(o.free_), pending_free_(o.pending_free_),
+      key_free_(o.key_free_), key_pending_(o.key_pending_), next_key_(o.next_key_),
       head_(o.head_), tail_(o.tail_), live_(o.live_), index_(std::make_unique<Index>()),
       edits_(o.edits_), edit_count_(o.edit_count_) {
-  index_->leaf.assign(nodes_.size(), nullptr);
-  long_pos_.assign(nodes_.size(), kNone);
-  for (NodeId id = head_; id != kNone && nodes_[id].next != kNone; id = nodes_[id].next)
-    update_leaf(id);
+  build_index();
 }
 
 IceEdge& IceEdge::operator=(const IceEdge& o) {
@@ -71,7 +96,31 @@ void IceEdge::build(const std::vector<Vec2>& points) {
     prev = id;
   }
   tail_ = prev;
-  for (NodeId id = head_; id != tail_; id = nodes_[id].next) update_leaf(id);
+  build_index();
+}
+
+// Chunks of kChunkBuild consecutive nodes from head to tail, and the tree of
+// long segments, from scratch.
+void IceEdge::build_index() {
+  index_ = std::make_unique<Index>();
+  index_->long_leaf.assign(nodes_.size(), nullptr);
+  for (Node& n : nodes_) n.chunk = kNone;
+  NodeId id = head_;
+  while (id != kNone) {
+    const std::uint32_t c = index_->new_chunk();
+    Index::Chunk& ch = index_->chunks[c];
+    ch.first = id;
+    Box2 b;
+    for (; id != kNone && ch.count < kChunkBuild; id = nodes_[id].next) {
+      nodes_[id].chunk = c;
+      ++ch.count;
+      b.expand(nodes_[id].p);
+      if (nodes_[id].next != kNone) b.expand(nodes_[nodes_[id].next].p);
+    }
+    b.inflate(kLeafMargin + kLeafFat);
+    ch.leaf = index_->tree.insert(volume_of(b), as_data(c));
+  }
+  for (NodeId k = head_; k != kNone; k = nodes_[k].next) touch(k);
 }
 
 IceEdge::NodeId IceEdge::alloc(const Vec2& p) {
@@ -82,13 +131,22 @@ IceEdge::NodeId IceEdge::alloc(const Vec2& p) {
   } else {
     id = static_cast<NodeId>(nodes_.size());
     nodes_.emplace_back();
-    index_->leaf.push_back(nullptr);
-    long_pos_.push_back(kNone);
+    if (index_) index_->long_leaf.push_back(nullptr);
+  }
+  // the key: the id the pool would have given had nothing been forgotten
+  std::uint64_t key;
+  if (!key_free_.empty()) {
+    key = key_free_.back();
+    key_free_.pop_back();
+  } else {
+    key = next_key_++;
   }
   Node& n = nodes_[id];
   n.p = p;
   n.prev = n.next = kNone;
+  n.chunk = kNone;
   n.alive = true;
+  n.key = key;
   ++live_;
   log_edit(id);
   return id;
@@ -101,88 +159,94 @@ void IceEdge::log_edit(NodeId id) {
   ++edit_count_;
 }
 
-void IceEdge::set_long(NodeId id, bool is_long) {
-  NodeId& pos = long_pos_[id];
-  if (is_long == (pos != kNone)) return;
-  if (is_long) {
-    pos = static_cast<NodeId>(long_.size());
-    long_.push_back(id);
-  } else {
-    const NodeId last = long_.back();
-    long_[pos] = last;
-    long_pos_[last] = pos;
-    long_.pop_back();
-    pos = kNone;
-  }
-}
-
-void IceEdge::update_leaf(NodeId id) {
+// The segment id -> next(id) was made or changed: its chunk's box grows to
+// hold it, and its leaf in the tree of long segments follows its length
+// (the same length and comparison as refine()'s).
+void IceEdge::touch(NodeId id) {
   const NodeId nx = nodes_[id].next;
-  if (nx == kNone) { remove_leaf(id); return; }
-  // the same length and comparison as refine()'s
-  set_long(id, (nodes_[nx].p - nodes_[id].p).norm() > 1.5 * spacing_);
+  btDbvtNode*& ll = index_->long_leaf[id];
+  const bool is_long = nx != kNone && (nodes_[nx].p - nodes_[id].p).norm() > 1.5 * spacing_;
+  if (!is_long && ll) {
+    index_->long_tree.remove(ll);
+    ll = nullptr;
+  }
+  if (nx == kNone) return;
   Box2 b;
   b.expand(nodes_[id].p);
   b.expand(nodes_[nx].p);
   b.inflate(kLeafMargin);
-  btDbvtNode*& leaf = index_->leaf[id];
-  if (leaf && leaf->volume.Contain(volume_of(b))) return;
+  const btDbvtVolume v = volume_of(b);
+  if (is_long) {
+    if (!ll) ll = index_->long_tree.insert(v, as_data(id));
+    else if (!ll->volume.Contain(v)) {
+      btDbvtVolume vv = v;
+      index_->long_tree.update(ll, vv);
+    }
+  }
+  btDbvtNode* leaf = index_->chunks[nodes_[id].chunk].leaf;
+  if (leaf->volume.Contain(v)) return;
   b.inflate(kLeafFat);
-  if (leaf) {
-    btDbvtVolume v = volume_of(b);
-    index_->tree.update(leaf, v);
-  } else {
-    leaf = index_->tree.insert(volume_of(b), reinterpret_cast<void*>(static_cast<std::uintptr_t>(id)));
-  }
-}
-
-void IceEdge::remove_leaf(NodeId id) {
-  set_long(id, false);
-  btDbvtNode*& leaf = index_->leaf[id];
-  if (leaf) {
-    index_->tree.remove(leaf);
-    leaf = nullptr;
-  }
+  btDbvtVolume grown;
+  Merge(leaf->volume, volume_of(b), grown);
+  index_->tree.update(leaf, grown);
 }
 
 void IceEdge::query_segments(const Box2& box, const std::function<void(NodeId)>& f) const {
-  struct Collector : btDbvt::ICollide {
-    const std::function<void(NodeId)>* fn;
-    void Process(const btDbvtNode* leaf) override {
-      (*fn)(static_cast<NodeId>(reinterpret_cast<std::uintptr_t>(leaf->data)));
-    }
-  } c;
-  c.fn = &f;
-  if (index_->tree.m_root) index_->tree.collideTV(index_->tree.m_root, volume_of(box), c);
+  std::vector<NodeId> ids;
+  query_segments_unsorted(box, ids);
+  for (NodeId id : ids) f(id);
 }
 
 void IceEdge::query_segments(const Box2& box, std::vector<NodeId>& out) const {
   query_segments_unsorted(box, out);
-  std::sort(out.begin(), out.end());
+  std::sort(out.begin(), out.end(),
+            [this](NodeId a, NodeId b) { return nodes_[a].key < nodes_[b].key; });
 }
 
 void IceEdge::query_segments_unsorted(const Box2& box, std::vector<NodeId>& out) const {
   out.clear();
+  // the chunks the box meets, then their segments whose box (inflated by
+  // the margin, in double) meets it
   struct Collector : btDbvt::ICollide {
+    const IceEdge* edge;
+    Box2 box;
     std::vector<NodeId>* out;
     void Process(const btDbvtNode* leaf) override {
-      out->push_back(static_cast<NodeId>(reinterpret_cast<std::uintptr_t>(leaf->data)));
+      const Index::Chunk& c = edge->index_->chunks[of_data(leaf->data)];
+      NodeId id = c.first;
+      for (std::uint32_t k = 0; k < c.count; ++k, id = edge->nodes_[id].next) {
+        const NodeId nx = edge->nodes_[id].next;
+        if (nx == kNone) continue;
+        const Vec2& a = edge->nodes_[id].p;
+        const Vec2& b = edge->nodes_[nx].p;
+        if (std::min(a.x(), b.x()) - kLeafMargin <= box.hi.x() &&
+            std::max(a.x(), b.x()) + kLeafMargin >= box.lo.x() &&
+            std::min(a.y(), b.y()) - kLeafMargin <= box.hi.y() &&
+            std::max(a.y(), b.y()) + kLeafMargin >= box.lo.y())
+          out->push_back(id);
+      }
     }
   } c;
+  c.edge = this;
+  c.box = box;
   c.out = &out;
   if (index_->tree.m_root) index_->tree.collideTV(index_->tree.m_root, volume_of(box), c);
 }
 
 std::size_t IceEdge::refine(const Box2& box) {
-  // the long segments whose broadphase box overlaps `box`: the same test as
-  // the tree query's at its leaves (an overlapping leaf's ancestors, which
-  // hold it, overlap too), so the same segments, sorted by id as a query's
+  // the long segments whose box overlaps `box` (a conservative test: the
+  // clip below decides), in key order
+  struct Collector : btDbvt::ICollide {
+    std::vector<NodeId>* out;
+    void Process(const btDbvtNode* leaf) override { out->push_back(of_data(leaf->data)); }
+  } col;
   std::vector<NodeId> segs;
-  const btDbvtVolume vol = volume_of(box);
-  for (NodeId id : long_)
-    if (Intersect(index_->leaf[id]->volume, vol)) segs.push_back(id);
+  col.out = &segs;
+  if (!index_->long_tree.m_root) return 0;
+  index_->long_tree.collideTV(index_->long_tree.m_root, volume_of(box), col);
   if (segs.empty()) return 0;
-  std::sort(segs.begin(), segs.end());
+  std::sort(segs.begin(), segs.end(),
+            [this](NodeId a, NodeId b) { return nodes_[a].key < nodes_[b].key; });
   std::size_t added = 0;
   for (NodeId id : segs) {
     const Vec2 a = nodes_[id].p;
@@ -227,38 +291,157 @@ IceEdge::NodeId IceEdge::insert_after(NodeId id, const Vec2& p) {
   nodes_[n].next = nx;
   nodes_[id].next = n;
   if (nx != kNone) nodes_[nx].prev = n; else tail_ = n;
-  update_leaf(id);
-  update_leaf(n);
+  // n joins id's chunk (it comes right after id, so the chunk stays a run)
+  const std::uint32_t c = nodes_[id].chunk;
+  nodes_[n].chunk = c;
+  ++index_->chunks[c].count;
+  touch(id);
+  touch(n);
+  if (index_->chunks[c].count > kChunkSplit) {
+    // split the chunk in two halves, each boxed exactly (plus the fat)
+    Index::Chunk& a = index_->chunks[c];
+    const std::uint32_t half = a.count / 2, rest = a.count - half;
+    NodeId m = a.first;
+    Box2 ba;
+    for (std::uint32_t k = 0; k < half; ++k, m = nodes_[m].next) {
+      ba.expand(nodes_[m].p);
+      if (nodes_[m].next != kNone) ba.expand(nodes_[nodes_[m].next].p);
+    }
+    a.count = half;
+    const std::uint32_t c2 = index_->new_chunk();   // (may move the chunks)
+    Index::Chunk& a1 = index_->chunks[c];
+    Index::Chunk& b2 = index_->chunks[c2];
+    b2.first = m;
+    b2.count = rest;
+    Box2 bb;
+    NodeId k2 = m;
+    for (std::uint32_t k = 0; k < rest; ++k, k2 = nodes_[k2].next) {
+      nodes_[k2].chunk = c2;
+      bb.expand(nodes_[k2].p);
+      if (nodes_[k2].next != kNone) bb.expand(nodes_[nodes_[k2].next].p);
+    }
+    ba.inflate(kLeafMargin + kLeafFat);
+    bb.inflate(kLeafMargin + kLeafFat);
+    btDbvtVolume va = volume_of(ba);
+    index_->tree.update(a1.leaf, va);
+    b2.leaf = index_->tree.insert(volume_of(bb), as_data(c2));
+  }
   return n;
+}
+
+// Takes id out of the list, its chunk and the long tree (the caller touches
+// the segment that replaces id's).
+void IceEdge::unlink(NodeId id) {
+  const NodeId pv = nodes_[id].prev, nx = nodes_[id].next;
+  if (pv != kNone) nodes_[pv].next = nx; else head_ = nx;
+  if (nx != kNone) nodes_[nx].prev = pv; else tail_ = pv;
+  btDbvtNode*& ll = index_->long_leaf[id];
+  if (ll) {
+    index_->long_tree.remove(ll);
+    ll = nullptr;
+  }
+  const std::uint32_t c = nodes_[id].chunk;
+  Index::Chunk& ch = index_->chunks[c];
+  --ch.count;
+  if (ch.count == 0) {
+    index_->tree.remove(ch.leaf);
+    ch = Index::Chunk{};
+    index_->free_chunks.push_back(c);
+  } else if (ch.first == id) {
+    ch.first = nx;   // the chunk's next node: it is a run
+  }
+  nodes_[id].alive = false;
+  nodes_[id].prev = nodes_[id].next = kNone;
+  nodes_[id].chunk = kNone;
+  --live_;
 }
 
 void IceEdge::erase(NodeId id) {
   assert(alive(id) && id != head_ && id != tail_);
-  const NodeId pv = nodes_[id].prev, nx = nodes_[id].next;
-  nodes_[pv].next = nx;
-  nodes_[nx].prev = pv;
-  remove_leaf(id);
-  nodes_[id].alive = false;
-  nodes_[id].prev = nodes_[id].next = kNone;
+  const NodeId pv = nodes_[id].prev;
+  unlink(id);
   pending_free_.push_back(id);
-  --live_;
-  update_leaf(pv);
+  key_pending_.push_back(nodes_[id].key);
+  touch(pv);
   log_edit(id);
 }
 
 void IceEdge::move(NodeId id, const Vec2& p) {
   log_edit(id);
   nodes_[id].p = p;
-  update_leaf(id);
-  if (nodes_[id].prev != kNone) update_leaf(nodes_[id].prev);
+  touch(id);
+  if (nodes_[id].prev != kNone) touch(nodes_[id].prev);
 }
 
 void IceEdge::release_freed() {
-  // reuse in a deterministic order
+  // reuse in a deterministic order (ids and keys alike)
   std::sort(pending_free_.begin(), pending_free_.end(), std::greater<>());
   free_.insert(free_.end(), pending_free_.begin(), pending_free_.end());
   pending_free_.clear();
+  std::sort(key_pending_.begin(), key_pending_.end(), std::greater<>());
+  key_free_.insert(key_free_.end(), key_pending_.begin(), key_pending_.end());
+  key_pending_.clear();
 }
+
+std::size_t IceEdge::forget_far(const Vec2& centre, double keep_distance, double tolerance) {
+  const double keep2 = keep_distance * keep_distance;
+  auto far = [&](NodeId id) { return (nodes_[id].p - centre).squaredNorm() > keep2; };
+  std::size_t removed = 0;
+  std::vector<NodeId> run;
+  std::vector<char> keep;
+  std::vector<std::pair<std::size_t, std::size_t>> stack;
+  NodeId id = head_;
+  while (id != kNone) {
+    if (!far(id)) { id = nodes_[id].next; continue; }
+    run.clear();
+    for (; id != kNone && far(id); id = nodes_[id].next) run.push_back(id);
+    if (run.size() < 3) continue;
+    // Douglas-Peucker: keep the ends, then the farthest point of each piece
+    // from its chord while it is farther than the tolerance
+    keep.assign(run.size(), 0);
+    keep.front() = keep.back() = 1;
+    stack.assign(1, {0, run.size() - 1});
+    while (!stack.empty()) {
+      const auto [i0, i1] = stack.back();
+      stack.pop_back();
+      const Vec2 a = nodes_[run[i0]].p, b = nodes_[run[i1]].p;
+      const Vec2 ab = b - a;
+      const double l2 = ab.squaredNorm();
+      double worst = -1;
+      std::size_t at = i0;
+      for (std::size_t i = i0 + 1; i < i1; ++i) {
+        const Vec2 ap = nodes_[run[i]].p - a;
+        const double t = l2 > 0 ? std::clamp(ap.dot(ab) / l2, 0.0, 1.0) : 0.0;
+        const double d2 = (ap - t * ab).squaredNorm();
+        if (d2 > worst) { worst = d2; at = i; }
+      }
+      if (at != i0 && worst > tolerance * tolerance) {
+        keep[at] = 1;
+        stack.push_back({i0, at});
+        stack.push_back({at, i1});
+      }
+    }
+    // the others go: their ids are reused, their keys are not (a node that
+    // was never erased keeps its key for ever in the order it replays)
+    for (std::size_t i = 1; i + 1 < run.size(); ++i) {
+      if (keep[i]) continue;
+      const NodeId k = run[i];
+      const NodeId pv = nodes_[k].prev;
+      unlink(k);
+      pending_free_.push_back(k);
+      touch(pv);
+      log_edit(k);
+      ++removed;
+    }
+  }
+  return removed;
+}
+
+int IceEdge::index_depth() const {
+  return index_->tree.m_root ? btDbvt::maxdepth(index_->tree.m_root) : 0;
+}
+
+std::size_t IceEdge::index_leaves() const { return static_cast<std::size_t>(index_->tree.m_leaves); }
 
 std::vector<Vec2> IceEdge::polyline() const {
   std::vector<Vec2> out;

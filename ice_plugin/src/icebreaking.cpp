@@ -40,9 +40,9 @@ Vec2 waterline_crossing(const Hull& hull, const Vec2& p_out, const Vec2& p_in) {
   return p_out + best_t * (p_in - p_out);
 }
 
-// Contact zones from the sorted list of the nodes strictly inside the hull
-// (MODEL.md §4.1): runs of consecutive inside nodes, each starting where the
-// previous node is outside, in the list's order.
+// Contact zones from the list of the nodes strictly inside the hull, in key
+// order (MODEL.md §4.1): runs of consecutive inside nodes, each starting
+// where the previous node is outside, in the list's order.
 // `is_inside(id)` must answer membership in `inside` (kNone: false).
 template <class IsInside>
 void build_zones(const IceEdge& edge, const Hull& hull, const PoseFrame& fr,
@@ -94,7 +94,9 @@ ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pos
     sc.inside.push_back(id);
     if (edge.next(id) != IceEdge::kNone) sc.inside.push_back(edge.next(id));
   }
-  std::sort(sc.inside.begin(), sc.inside.end());
+  // in key order (IceEdge: the order results depend on)
+  auto by_key = [&](IceEdge::NodeId a, IceEdge::NodeId b) { return edge.key(a) < edge.key(b); };
+  std::sort(sc.inside.begin(), sc.inside.end(), by_key);
   sc.inside.erase(std::unique(sc.inside.begin(), sc.inside.end()), sc.inside.end());
   // keep those strictly inside the hull (sorted order is kept)
   sc.inside.erase(std::remove_if(sc.inside.begin(), sc.inside.end(),
@@ -103,7 +105,8 @@ ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pos
                                  }),
                   sc.inside.end());
   auto is_inside = [&](IceEdge::NodeId id) {
-    return id != IceEdge::kNone && std::binary_search(sc.inside.begin(), sc.inside.end(), id);
+    return id != IceEdge::kNone &&
+           std::binary_search(sc.inside.begin(), sc.inside.end(), id, by_key);
   };
   build_zones(edge, hull, fr, sc.inside, is_inside, out);
   return out;
@@ -260,7 +263,9 @@ void find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose, Con
   }
   cache.tested_ += tested;
   out.candidates = static_cast<std::size_t>(tested);
-  std::sort(inside.begin(), inside.end());
+  // zones in key order (IceEdge: the order results depend on)
+  std::sort(inside.begin(), inside.end(),
+            [&](IceEdge::NodeId a, IceEdge::NodeId b) { return edge.key(a) < edge.key(b); });
   if (++cache.in_count_ == 0) {
     std::fill(cache.in_stamp_.begin(), cache.in_stamp_.end(), 0);
     cache.in_count_ = 1;

@@ -6,10 +6,20 @@
 //
 // Storage: a pool of nodes linked prev/next (insertion and removal are O(1),
 // ids stay valid while a node lives; freed ids are reused only after
-// release_freed()).  Every segment (node -> next) has a leaf in a Bullet
-// btDbvt (the broadphase index: the only Bullet type in the ice module, kept
-// behind this interface) so that the ice near the hull is found in
-// O(log n + k) however long the channel behind the ship grows.
+// release_freed()).  The broadphase index is a Bullet btDbvt (the only Bullet
+// type in the ice module, kept behind this interface) whose leaves are
+// chunks of up to 64 consecutive segments (node -> next), boxed together:
+// consecutive segments are neighbours in space, so the tree has ~1/32 of the
+// leaves a tree of single segments would have and changes only when a
+// chunk's box must grow or a chunk splits; a query tests the segments of the
+// chunks it meets.  The ice near the hull is found in O(log n + k) however
+// long the channel behind the ship grows.  A second, small btDbvt holds the
+// long segments (refine()'s work list).
+//
+// Order keys: every node carries a key, the id the pool would have given it
+// had no node ever been forgotten (forget_far()); orders that results
+// depend on (contact zones, refinement) follow keys, so forgetting far ice
+// and recycling its ids never changes a result near the ship.
 //
 // Long segments are allowed: a straight edge is kept as a few long segments
 // and refined to the spacing Delta only where the hull comes near
@@ -49,6 +59,9 @@ class IceEdge {
   /// Capacity of the node pool (ids are < this).
   std::size_t pool_size() const { return nodes_.size(); }
   bool alive(NodeId id) const { return id < nodes_.size() && nodes_[id].alive; }
+  /// Order key of a live node (see the file comment): a < b in key order
+  /// where the edge's results depend on an order of nodes.
+  std::uint64_t key(NodeId id) const { return nodes_[id].key; }
   const Vec2& position(NodeId id) const { return nodes_[id].p; }
   NodeId next(NodeId id) const { return nodes_[id].next; }
   NodeId prev(NodeId id) const { return nodes_[id].prev; }
@@ -56,7 +69,7 @@ class IceEdge {
   /// Calls f(id) for every node whose outgoing segment (id -> next(id)) has a
   /// bounding box overlapping `box` (a conservative test: broadphase).
   void query_segments(const Box2& box, const std::function<void(NodeId)>& f) const;
-  /// Same, into a caller's buffer (sorted by id for a deterministic order).
+  /// Same, into a caller's buffer (sorted by key for a deterministic order).
   void query_segments(const Box2& box, std::vector<NodeId>& out) const;
   /// Same, in the tree's order (for callers that do not depend on it).
   void query_segments_unsorted(const Box2& box, std::vector<NodeId>& out) const;
@@ -64,10 +77,15 @@ class IceEdge {
   /// Subdivides every segment longer than 1.5 spacing where it runs through
   /// `box`, at multiples of the spacing from the segment's start.
   /// Returns the number of nodes added.  Only the (few) long segments are
-  /// looked at: the edge keeps a list of them.
+  /// looked at: they have a tree of their own.
   std::size_t refine(const Box2& box);
-  /// Segments longer than 1.5 spacing (their start node ids, any order).
-  const std::vector<NodeId>& long_segments() const { return long_; }
+
+  /// Forgets detail of the ice far away (memory that does not grow with the
+  /// length of the channel): every run of consecutive nodes farther than
+  /// `keep_distance` (m) from `centre_E` is simplified (Douglas-Peucker,
+  /// `tolerance` m; the run's end nodes, the head and the tail stay).  The
+  /// ice nearer than keep_distance is untouched.  Returns the nodes removed.
+  std::size_t forget_far(const Vec2& centre_E, double keep_distance, double tolerance);
 
   // -- edit log (for caches that follow the edge, e.g. ContactCache) -----
   /// Ids of the nodes inserted, moved or erased, in order, repeats included:
@@ -89,6 +107,11 @@ class IceEdge {
   void move(NodeId id, const Vec2& p);
   void release_freed();
 
+  /// Depth of the broadphase tree and its number of leaves (chunks), for
+  /// diagnostics: queries cost O(depth + found).
+  int index_depth() const;
+  std::size_t index_leaves() const;
+
   /// All node positions from head to tail.
   std::vector<Vec2> polyline() const;
   /// Total length of the polyline, m.
@@ -98,24 +121,27 @@ class IceEdge {
   struct Node {
     Vec2 p;
     NodeId prev = kNone, next = kNone;
+    std::uint32_t chunk = kNone;   // the chunk holding this node and its segment
     bool alive = false;
+    std::uint64_t key = 0;
   };
-  struct Index;  // the btDbvt, hidden from users of the header
+  struct Index;  // the btDbvt trees and the chunks, hidden from users of the header
   NodeId alloc(const Vec2& p);
-  void update_leaf(NodeId id);   // segment id -> next(id)
-  void remove_leaf(NodeId id);
-  void set_long(NodeId id, bool is_long);
+  void free_node(NodeId id, bool keep_key_for_reuse);
+  void touch(NodeId id);         // segment id -> next(id) changed
+  void unlink(NodeId id);        // out of the list and its chunk
   void log_edit(NodeId id);
   void build(const std::vector<Vec2>& points);
+  void build_index();
 
   double spacing_;
   std::vector<Node> nodes_;
-  std::vector<NodeId> free_, pending_free_;
+  std::vector<NodeId> free_, pending_free_;        // ids
+  std::vector<std::uint64_t> key_free_, key_pending_;  // keys, as ids were before forgetting
+  std::uint64_t next_key_ = 0;
   NodeId head_ = kNone, tail_ = kNone;
   std::size_t live_ = 0;
   std::unique_ptr<Index> index_;
-  std::vector<NodeId> long_;       // segments longer than 1.5 spacing
-  std::vector<NodeId> long_pos_;   // per node id: its index in long_, or kNone
   std::vector<NodeId> edits_;
   std::uint64_t edit_count_ = 0;
 };
