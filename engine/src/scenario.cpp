@@ -57,6 +57,10 @@ void IceSheetSpec::validate(const std::string& where) const {
                 ">= 0 m (the stem must start outside the ice)", "m");
   require_range(std::abs(edge_angle) < kPi / 2, to_deg(edge_angle), where, "ice_sheet.edge_angle_deg",
                 "in (-90, 90) deg", "deg");
+  require_range(forget_distance == 0 || forget_distance >= 100, forget_distance, where,
+                "ice_sheet.forget_distance", "0 (never) or >= 100 m", "m");
+  require_range(forget_tolerance > 0 && forget_tolerance <= 10, forget_tolerance, where,
+                "ice_sheet.forget_tolerance", "> 0 and <= 10 m", "m");
 }
 
 void InitialState::validate(const std::string& where) const {

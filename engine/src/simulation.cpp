@@ -205,6 +205,13 @@ void ShipSimulation::step() {
   }
   state_ = s;
   ++counters_.steps;
+  // ice far behind, kept with less detail every 10 s (IceSheetSpec)
+  const IceSheetSpec& sheet = scenario_.sheet;
+  if (sheet.forget_distance > 0) {
+    const long every = std::max(1L, std::lround(10.0 / dt));
+    if (counters_.steps % every == 0)
+      ice_->forget_far(hull(), state_.eta.position(), sheet.forget_distance, sheet.forget_tolerance);
+  }
   counters_.iterations += st.iterations;
   if (!st.converged) ++counters_.nonconverged_steps;
   counters_.breaks += static_cast<long>(st.breaks);

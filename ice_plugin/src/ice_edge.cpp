@@ -33,6 +33,21 @@ struct IceEdge::Index {
   btDbvt long_tree;                   // one leaf per segment longer than 1.5 spacing
   std::vector<btDbvtNode*> long_leaf; // per node id
 
+  // Leaves added one by one along a growing channel make the tree a comb
+  // (depth ~ leaves / 10 was measured); it is rebuilt top-down once a
+  // quarter as many leaves were added since the last rebuild as it holds
+  // (amortized O(log n) per leaf; depth 11-19 for 250-1200 leaves measured).
+  // Bullet's default bottom-up threshold (128) is O(n^3) per block and
+  // leaves deep trees: 4.
+  std::size_t added = 0;
+  void grew() {
+    ++added;
+    const std::size_t n = static_cast<std::size_t>(tree.m_leaves);
+    if (added < 64 || 4 * added < n) return;
+    tree.optimizeTopDown(4);   // (keeps the leaf nodes: Chunk::leaf stays valid)
+    added = 0;
+  }
+
   std::uint32_t new_chunk() {
     if (!free_chunks.empty()) {
       const std::uint32_t c = free_chunks.back();
@@ -325,6 +340,7 @@ IceEdge::NodeId IceEdge::insert_after(NodeId id, const Vec2& p) {
     btDbvtVolume va = volume_of(ba);
     index_->tree.update(a1.leaf, va);
     b2.leaf = index_->tree.insert(volume_of(bb), as_data(c2));
+    index_->grew();
   }
   return n;
 }

@@ -43,6 +43,18 @@ std::size_t IceSheet::prepare(const Hull& hull, const Pose2& pose, double margin
   return added;
 }
 
+std::size_t IceSheet::forget_far(const Hull& hull, const Vec2& centre_E, double keep_distance,
+                                 double tolerance) {
+  Clock::time_point t = start(timing_);
+  const std::size_t removed = edge_.forget_far(centre_E, keep_distance, tolerance);
+  edge_.release_freed();
+  cache_.follow(edge_, hull);
+  edge_.clear_edit_log();
+  lap(timing_, t, profile_.forget_s);
+  profile_.forgotten_nodes += static_cast<long>(removed);
+  return removed;
+}
+
 IceEvaluation IceSheet::evaluate(const Hull& hull, const Pose2& pose, const Twist2& nu) const {
   IceEvaluation e;
   evaluate(hull, pose, nu, e);

@@ -299,6 +299,8 @@ const std::vector<Field<Scenario>>& scene_schema() {
     f.push_back(number("ice_sheet.edge_distance", &S::sheet, &IceSheetSpec::edge_distance));
     f.push_back(number("ice_sheet.edge_angle_deg", &S::sheet, &IceSheetSpec::edge_angle, from_deg));
     f.push_back(number("ice_sheet.half_width", &S::sheet, &IceSheetSpec::half_width));
+    f.push_back(number("ice_sheet.forget_distance", &S::sheet, &IceSheetSpec::forget_distance));
+    f.push_back(number("ice_sheet.forget_tolerance", &S::sheet, &IceSheetSpec::forget_tolerance));
     f.push_back(number("initial.x", &S::initial, &InitialState::x));
     f.push_back(number("initial.y", &S::initial, &InitialState::y));
     f.push_back(number("initial.heading_deg", &S::initial, &InitialState::heading, from_deg));

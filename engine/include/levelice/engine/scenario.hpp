@@ -19,6 +19,13 @@ struct IceSheetSpec {
   double edge_distance = 2.0;    ///< from the stem to the edge on the ship's track at t = 0, m
   double edge_angle = 0.17453292519943295;  ///< inclination of the edge to the normal of the track, rad (10 deg)
   double half_width = 1000.0;    ///< the edge extends this far either side of the track, m
+  /// Ice farther than this from the ship is kept with less detail
+  /// (IceEdge::forget_far: simplified to within forget_tolerance, every 10 s
+  /// of simulated time), so that memory does not grow with the length of
+  /// the channel, m; 0: never.  Nothing nearer changes, so no result does
+  /// unless the ship comes back to ice it left that far behind.
+  double forget_distance = 2000.0;
+  double forget_tolerance = 0.5;   ///< m
   void validate(const std::string& where) const;
 };
 

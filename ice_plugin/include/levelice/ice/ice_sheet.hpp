@@ -34,6 +34,8 @@ struct IceProfile {
   long cache_rebuilds = 0; ///< rebuilds of the contact cache (ContactCache)
   long commits = 0;        ///< commit() calls
   long refined_nodes = 0;  ///< nodes added by prepare()
+  long forgotten_nodes = 0;  ///< nodes removed by forget_far()
+  double forget_s = 0;     ///< forget_far()
 };
 
 class IceSheet {
@@ -57,6 +59,10 @@ class IceSheet {
   IceEvaluation evaluate(const Hull& hull, const Pose2& pose, const Twist2& nu) const;
   /// Same, into `out` (its buffers are reused: no allocation once warm).
   void evaluate(const Hull& hull, const Pose2& pose, const Twist2& nu, IceEvaluation& out) const;
+  /// Forgets detail of the ice farther than keep_distance from centre_E
+  /// (IceEdge::forget_far); returns the nodes removed.
+  std::size_t forget_far(const Hull& hull, const Vec2& centre_E, double keep_distance,
+                         double tolerance);
   /// Commits bending failures and clears crushed ice; the breaks are
   /// appended to the log (see take_breaks()).
   CommitStats commit(const Hull& hull, const IceEvaluation& eval, const Pose2& pose,

@@ -30,7 +30,8 @@
 //                  radius_cl, radius_cv, min_opening_angle_deg,
 //                  min_radius_fraction
 //   [water]        density, kinematic_viscosity, gravity
-//   [ice_sheet]    node_spacing, edge_distance, edge_angle_deg, half_width
+//   [ice_sheet]    node_spacing, edge_distance, edge_angle_deg, half_width,
+//                  forget_distance, forget_tolerance
 //   [initial]      x, y, heading_deg, u, v, yaw_rate_degps
 //   [controls]     propulsion, rudder_deg, rudder_step_time, rudder_step_deg,
 //                  autopilot, autopilot_heading_deg, autopilot_kp,
