@@ -552,3 +552,43 @@ TEST_CASE("ShipSimulation refuses bad scenarios with the key", "[simulation][inp
     thrown_key([&] { ShipSimulation s(sc); }, "hull.waterline");
   }
 }
+
+TEST_CASE("forgetting far ice and the stage clock change nothing in a run", "[simulation][fast]") {
+  // 40 s at 5.5 m/s: the ship leaves the first 100 m of its channel behind
+  Scenario sc = level_ice_scenario(5.5, 0.005);
+  sc.sheet.forget_distance = 0;   // keep everything
+  Scenario forget = sc;
+  forget.sheet.forget_distance = 100;
+  ShipSimulation a(sc), b(forget);
+  b.set_timing(false);
+  for (int k = 0; k < 8000; ++k) {
+    a.step();
+    b.step();
+    a.take_breaks();
+    b.take_breaks();
+  }
+  const KinematicState& sa = a.state();
+  const KinematicState& sb = b.state();
+  CHECK(sa.eta.x == sb.eta.x);
+  CHECK(sa.eta.y == sb.eta.y);
+  CHECK(sa.eta.psi == sb.eta.psi);
+  CHECK(sa.nu == sb.nu);
+  CHECK(a.forces().total == b.forces().total);
+  CHECK(a.counters().breaks == b.counters().breaks);
+  CHECK(a.counters().breaks > 500);
+  CHECK(sa.eta.x > 200);
+  // b forgot detail, a did not
+  CHECK(b.profile().ice.forgotten_nodes > 1000);
+  CHECK(b.ice()->edge().node_count() + 1000 < a.ice()->edge().node_count());
+  // the profile: counters count, the clock ran only in a
+  const StepProfile pa = a.profile(), pb = b.profile();
+  CHECK(pa.steps == 8000);
+  CHECK(pa.evaluations == pa.ice.evaluations);
+  CHECK(pa.evaluations >= a.counters().iterations);
+  CHECK(pa.evaluations == pb.evaluations);
+  CHECK(pa.step_s > 0);
+  CHECK(pa.ice.contacts_s > 0);
+  CHECK(pa.step_s >= pa.iterate_s + pa.ice.commit_s);
+  CHECK(pb.step_s == 0);
+  CHECK(pb.ice.contacts_s < 0.01 * pa.ice.contacts_s);   // (the constructor's evaluation only)
+}

@@ -1,0 +1,214 @@
+// The fast paths of the ice module give the answers of the plain ones
+// (issue 8: speed without changing results): the hull's query grid against
+// the scans over every segment, the contact cache against the plain contact
+// search along a prescribed transit with breaks, the chunked broadphase
+// against a brute-force box test, order keys against the ids the pool hands
+// out, and forgetting far ice against keeping it.
+#include "../support/test_hulls.hpp"
+#include "levelice/ice/ice_edge.hpp"
+#include "levelice/ice/ice_sheet.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+using namespace levelice;
+using levelice::test::deg;
+
+namespace {
+
+// An L-shaped (concave) waterline with a sharp stem, for the grid tests.
+Hull concave_hull() {
+  const std::vector<Vec2> p{{0, 0}, {40, 0}, {48, 3}, {40, 6}, {12, 6}, {12, 14}, {0, 14}, {0, 0}};
+  return Hull::make(p, std::vector<double>(p.size(), deg(60)), "test");
+}
+
+// The waterline crossing by brute force: largest t over all segments.
+double crossing_scan(const Hull& h, const Vec2& p, const Vec2& q) {
+  const Vec2 d = q - p;
+  double best = -1;
+  for (const HullSegment& s : h.segments()) {
+    const Vec2 e = s.b - s.a;
+    const double den = cross(d, e);
+    if (std::abs(den) < 1e-300) continue;
+    const Vec2 w = s.a - p;
+    const double t = cross(w, e) / den, u = cross(w, d) / den;
+    if (t >= 0 && t <= 1 && u >= 0 && u <= 1 && t > best) best = t;
+  }
+  return best;
+}
+
+bool same_contacts(const ContactSet& a, const ContactSet& b) {
+  if (a.zones.size() != b.zones.size()) return false;
+  for (std::size_t k = 0; k < a.zones.size(); ++k)
+    if (a.zones[k].nodes != b.zones[k].nodes || a.zones[k].path_B != b.zones[k].path_B) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("the hull's query grid gives the scans' answers bit for bit", "[hull][fast]") {
+  for (const Hull& h : {test::tor_viking_like_hull(), concave_hull(), test::wedge_hull(deg(30))}) {
+    std::mt19937_64 rng(42);
+    const Box2& b = h.bounds();
+    std::uniform_real_distribution<double> ux(b.lo.x() - 3, b.hi.x() + 3), uy(b.lo.y() - 3, b.hi.y() + 3);
+    std::uniform_real_distribution<double> small(-1e-6, 1e-6), step(-0.3, 0.3);
+    long inside = 0, mismatches = 0;
+    for (int i = 0; i < 40000; ++i) {
+      Vec2 p(ux(rng), uy(rng));
+      if (i % 4 == 0) {   // on and very near the waterline, where the grid has to fall back
+        const HullSegment& s = h.segment(static_cast<std::size_t>(i / 4) % h.size());
+        p = s.a + (0.37 * s.length) * s.t + small(rng) * s.n;
+      }
+      if (i % 8 == 1) p = h.node(static_cast<std::size_t>(i) % h.size());   // exactly on nodes
+      const bool c = h.contains(p);
+      inside += c;
+      double d1 = -1, d2 = -2;
+      const std::size_t j1 = h.nearest_segment(p, &d1), j2 = h.nearest_scan(p, &d2);
+      if (c != h.contains_scan(p) || j1 != j2 || d1 != d2) ++mismatches;
+      const Vec2 q = p + Vec2(step(rng), step(rng));
+      if (h.last_crossing(p, q) != crossing_scan(h, p, q)) ++mismatches;
+    }
+    CHECK(mismatches == 0);
+    CHECK(inside > 1000);   // the test saw both sides
+  }
+}
+
+TEST_CASE("the contact cache finds the plain search's contacts along a transit with breaks",
+          "[contacts][fast]") {
+  const Hull hull = test::tor_viking_like_hull();
+  IceProperties ice;
+  ice.thickness = 0.5;
+  IceSheet sheet = IceSheet::straight(IceModel::make(ice, WaterProperties{}),
+                                      Vec2(hull.x_max() + 2.0, 0), 0.0, deg(10), 500.0, 0.1);
+  // a wavering course (surge, sway, yaw), several evaluations per step at
+  // nearby poses as the stepper makes them, and a far jump now and then
+  const double dt = 0.01;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> jitter(-2e-3, 2e-3);
+  long compared = 0, different = 0, contacts = 0, broadphase = 0;
+  std::size_t breaks = 0;
+  for (int k = 1; k <= 1200; ++k) {
+    const double t = k * dt;
+    const Pose2 pose{5.0 * t, 0.8 * std::sin(0.3 * t), 0.02 * std::sin(0.2 * t)};
+    const Twist2 nu{5.0, 0.24 * std::cos(0.3 * t), 0.004 * std::cos(0.2 * t)};
+    sheet.prepare(hull, pose, 2.0);
+    IceEvaluation ev;
+    for (int it = 0; it < 3; ++it) {
+      const Pose2 trial{pose.x + jitter(rng), pose.y + jitter(rng), pose.psi + 1e-3 * jitter(rng)};
+      ev = sheet.evaluate(hull, trial, nu);
+      const ContactSet plain = find_contacts(sheet.edge(), hull, trial);
+      ++compared;
+      if (!same_contacts(ev.contacts, plain)) ++different;
+      contacts += static_cast<long>(plain.nodes_in_contact());
+      broadphase += static_cast<long>(plain.candidates);
+    }
+    ev = sheet.evaluate(hull, pose, nu);
+    breaks += sheet.commit(hull, ev, pose, nu, t).breaks;
+    sheet.take_breaks();
+  }
+  INFO("breaks " << breaks << ", contact nodes " << contacts);
+  CHECK(different == 0);
+  CHECK(breaks > 100);       // the edge was edited a lot under the cache
+  CHECK(contacts > 10000);
+  CHECK(sheet.profile().cache_rebuilds > 10);
+  // and it tested far fewer nodes than the broadphase returns segments
+  CHECK(sheet.profile().tested_nodes < broadphase / 3);
+}
+
+TEST_CASE("the chunked broadphase returns every segment whose box meets the query", "[edge][fast]") {
+  IceEdge e(Vec2(0, -50), Vec2(0, 50), 0.1);
+  e.refine(Box2{Vec2(-1, -40), Vec2(1, 40)});
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  // random edits: inserts (chunks split), erases, moves
+  for (int k = 0; k < 4000; ++k) {
+    std::vector<IceEdge::NodeId> ids;
+    for (IceEdge::NodeId id = e.head(); id != IceEdge::kNone; id = e.next(id)) ids.push_back(id);
+    const IceEdge::NodeId id = ids[1 + static_cast<std::size_t>(u(rng) * static_cast<double>(ids.size() - 2))];
+    const double r = u(rng);
+    if (r < 0.5) e.insert_after(id, 0.5 * (e.position(id) + e.position(e.next(id))) + Vec2(0.05 * u(rng), 0));
+    else if (r < 0.8 && ids.size() > 10) e.erase(id);
+    else e.move(id, e.position(id) + Vec2(0.1 * (u(rng) - 0.5), 0.1 * (u(rng) - 0.5)));
+    if (k % 50 == 0) e.release_freed();
+  }
+  e.release_freed();
+  long checked = 0, wrong = 0;
+  for (int q = 0; q < 200; ++q) {
+    const Vec2 c(4 * (u(rng) - 0.5), 90 * (u(rng) - 0.5));
+    Box2 box;
+    box.expand(c);
+    box.inflate(0.5 + 3 * u(rng));
+    std::vector<IceEdge::NodeId> got;
+    e.query_segments(box, got);
+    std::sort(got.begin(), got.end());
+    for (IceEdge::NodeId id = e.head(); e.next(id) != IceEdge::kNone; id = e.next(id)) {
+      Box2 s;
+      s.expand(e.position(id));
+      s.expand(e.position(e.next(id)));
+      const bool meets = s.overlaps(box);
+      const bool found = std::binary_search(got.begin(), got.end(), id);
+      ++checked;
+      if (meets && !found) ++wrong;   // conservative: more may come back, never fewer
+    }
+  }
+  CHECK(checked > 100000);
+  CHECK(wrong == 0);
+  CHECK(e.index_leaves() < e.node_count() / 8);
+  CHECK(e.index_depth() < 30);
+}
+
+TEST_CASE("order keys are the ids the pool hands out while nothing is forgotten", "[edge][keys]") {
+  IceEdge e(Vec2(0, -20), Vec2(0, 20), 0.1);
+  e.refine(Box2{Vec2(-1, -10), Vec2(1, 10)});
+  std::vector<IceEdge::NodeId> ids;
+  for (IceEdge::NodeId id = e.head(); id != IceEdge::kNone; id = e.next(id)) ids.push_back(id);
+  for (std::size_t i = 5; i < 60; i += 3) e.erase(ids[i]);
+  e.release_freed();
+  for (int k = 0; k < 30; ++k) e.insert_after(ids[100], Vec2(0.01 * k, 0));
+  for (IceEdge::NodeId id = e.head(); id != IceEdge::kNone; id = e.next(id))
+    CHECK(e.key(id) == id);
+}
+
+TEST_CASE("forgetting far ice simplifies only the far runs and keeps the order of the rest",
+          "[edge][forget]") {
+  // a zig-zag line along x: far from x = 0 it is simplified, near it is kept
+  std::vector<Vec2> p;
+  for (int i = 0; i <= 4000; ++i) p.emplace_back(0.1 * i - 200.0, (i % 2) ? 0.02 : -0.02);
+  IceEdge e(p, 0.1);
+  const std::vector<Vec2> before = e.polyline();
+  std::vector<std::uint64_t> near_keys;
+  for (IceEdge::NodeId id = e.head(); id != IceEdge::kNone; id = e.next(id))
+    if (std::abs(e.position(id).x()) <= 50) near_keys.push_back(e.key(id));
+  const std::size_t removed = e.forget_far(Vec2(0, 0), 50.0, 0.5);
+  CHECK(removed > 2500);
+  // the near nodes, their order and keys unchanged
+  std::vector<std::uint64_t> after_keys;
+  for (IceEdge::NodeId id = e.head(); id != IceEdge::kNone; id = e.next(id))
+    if (std::abs(e.position(id).x()) <= 50) after_keys.push_back(e.key(id));
+  CHECK(after_keys == near_keys);
+  // the ends stay, every original point lies within the tolerance of the new line
+  const std::vector<Vec2> now = e.polyline();
+  CHECK(now.front() == before.front());
+  CHECK(now.back() == before.back());
+  double worst = 0;
+  for (const Vec2& q : before) {
+    double best = 1e300;
+    for (std::size_t i = 0; i + 1 < now.size(); ++i) {
+      const Vec2 ab = now[i + 1] - now[i];
+      const double t = std::clamp((q - now[i]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (q - now[i] - t * ab).norm());
+    }
+    worst = std::max(worst, best);
+  }
+  CHECK(worst <= 0.5);
+  // freed ids are reused, keys continue after the largest ever handed out
+  e.release_freed();
+  const IceEdge::NodeId n = e.insert_after(e.head(), Vec2(-199.95, 1));
+  CHECK(n < 4001);
+  CHECK(e.key(n) == 4001);
+}
