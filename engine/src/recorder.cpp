@@ -57,10 +57,13 @@ void TimeSeriesWriter::row(const ShipSimulation& sim) {
                          static_cast<double>(sim.last_step().breaks),
                          static_cast<double>(e.contacts.nodes_in_contact()),
                          static_cast<double>(e.contacts.zones.size()), e.loads.area};
+  // format_number's digits, written straight into the line (no string per number)
   line_.clear();
+  char buf[32];
   for (std::size_t i = 0; i < std::size(vals); ++i) {
     if (i) line_ += ',';
-    line_ += format_number(vals[i]);
+    const auto r = std::to_chars(buf, buf + sizeof buf, vals[i]);
+    line_.append(buf, r.ptr);
   }
   line_ += '\n';
   out_ << line_;

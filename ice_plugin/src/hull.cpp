@@ -134,15 +134,15 @@ long Hull::Grid::cell(const Vec2& p) const {
 }
 
 void Hull::build_grid() {
-  // about 256 cells along the hull's larger side; a margin of 16 cells (at
+  // about 512 cells along the hull's larger side; a margin of 32 cells (at
   // least 2 m) around the box, where contact nodes come near
   const double size = std::max(bounds_.hi.x() - bounds_.lo.x(), bounds_.hi.y() - bounds_.lo.y());
   Grid g;
-  g.h = size / 256.0;
-  const double margin = std::max(2.0, 16 * g.h);
+  g.h = size / 512.0;
+  const double margin = std::max(2.0, 32 * g.h);
   g.x0 = bounds_.lo.x() - margin;
   g.y0 = bounds_.lo.y() - margin;
-  constexpr long kBlock = 4;   // fine cells per coarse cell, each way
+  constexpr long kBlock = 8;   // fine cells per coarse cell, each way
   g.nx = kBlock * static_cast<long>(std::ceil((bounds_.hi.x() + margin - g.x0) / (kBlock * g.h)));
   g.ny = kBlock * static_cast<long>(std::ceil((bounds_.hi.y() + margin - g.y0) / (kBlock * g.h)));
   const std::size_t cells = static_cast<std::size_t>(g.nx * g.ny);
