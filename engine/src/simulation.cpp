@@ -7,11 +7,29 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace levelice {
 namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Stage clock: lap() adds the time since the last lap to `acc` (when on).
+struct StageClock {
+  bool on;
+  Clock::time_point t;
+  explicit StageClock(bool enabled) : on(enabled), t(enabled ? Clock::now() : Clock::time_point{}) {}
+  void lap(double& acc) {
+    if (!on) return;
+    const Clock::time_point now = Clock::now();
+    acc += std::chrono::duration<double>(now - t).count();
+    t = now;
+  }
+  void restart() { if (on) t = Clock::now(); }
+};
 
 double scaled_norm(const Vec3& t, double length) {
   return std::sqrt(t(0) * t(0) + t(1) * t(1) + (t(2) / length) * (t(2) / length));
@@ -59,15 +77,29 @@ ShipSimulation::ShipSimulation(const Scenario& scenario) : scenario_(scenario) {
   check_finite(state_, forces_);
 }
 
+StepProfile ShipSimulation::profile() const {
+  StepProfile p = profile_;
+  if (ice_) p.ice = ice_->profile();
+  return p;
+}
+
+void ShipSimulation::set_timing(bool on) {
+  timing_ = on;
+  if (ice_) ice_->set_timing(on);
+}
+
 void ShipSimulation::reevaluate(KinematicState& s) {
+  ++profile_.evaluations;
   forces_ = assemble_forces(ctx_, s, controls_, &eval_);
   if (scenario_.motion.mode == MotionSpec::Mode::towed) s.nu_dot = Vec3::Zero();
   else s.nu_dot = mass_inv_ * forces_.total;
 }
 
-ShipSimulation::Advance ShipSimulation::advance(const KinematicState& s, const ControlState& c,
-                                                double h) const {
-  Advance a;
+void ShipSimulation::advance(const KinematicState& s, const ControlState& c, double h,
+                             Advance& a) const {
+  a.iterations = 0;
+  a.converged = true;
+  a.residual = 0;
   if (scenario_.motion.mode == MotionSpec::Mode::towed) {
     // prescribed motion: constant speed along the initial heading
     a.state = s;
@@ -78,8 +110,9 @@ ShipSimulation::Advance ShipSimulation::advance(const KinematicState& s, const C
     a.state.nu = Vec3(u, 0, 0);
     a.state.nu_dot = Vec3::Zero();
     a.forces = assemble_forces(ctx_, a.state, c, &a.eval);
+    ++profile_.evaluations;
     a.iterations = 1;
-    return a;
+    return;
   }
   const double length = scenario_.ship.dims.lpp;
   const StepperOptions& opt = scenario_.stepper;
@@ -89,6 +122,7 @@ ShipSimulation::Advance ShipSimulation::advance(const KinematicState& s, const C
   for (int i = 0; i < opt.max_iterations; ++i) {
     const KinematicState trial = newmark_advance(s, acc, h);
     a.forces = assemble_forces(ctx_, trial, c, &a.eval);
+    ++profile_.evaluations;
     ++a.iterations;
     const Vec3& tau = a.forces.total;
     const double scale = std::max({scaled_norm(tau, length), scaled_norm(tau_prev, length), 1.0});
@@ -98,10 +132,11 @@ ShipSimulation::Advance ShipSimulation::advance(const KinematicState& s, const C
     if (a.residual < opt.tolerance) { a.converged = true; break; }
   }
   a.state = newmark_advance(s, acc, h);
-  return a;
 }
 
 void ShipSimulation::step() {
+  StageClock total(timing_);
+  StageClock clock = total;
   const StepperOptions& opt = scenario_.stepper;
   const double t0 = time();
   const double dt = opt.dt;
@@ -117,7 +152,9 @@ void ShipSimulation::step() {
   double done = 0;
   while (done < dt) {
     const double h = dt - done;
-    Advance a = advance(s, controls_, h);
+    clock.restart();
+    Advance& a = adv_a_;
+    advance(s, controls_, h, a);
     st.iterations += a.iterations;
     st.converged = st.converged && a.converged;
     st.residual = a.residual;
@@ -129,12 +166,13 @@ void ShipSimulation::step() {
       for (int it = 0; it < 8 && (hi - lo) > 1e-3 * dt; ++it) {
         double f = (lo * ghi - hi * glo) / (ghi - glo);   // regula falsi (Illinois)
         f = std::clamp(f, lo + 0.01 * (hi - lo), hi - 0.01 * (hi - lo));
-        Advance b = advance(s, controls_, f);
+        Advance& b = adv_b_;
+        advance(s, controls_, f, b);
         st.iterations += b.iterations;
         st.converged = st.converged && b.converged;
         const double g = ratio_of(b.eval) - 1;
         if (g >= 0) {
-          hi = f; ghi = g; a = std::move(b);
+          hi = f; ghi = g; std::swap(a, b);
           if (side == 1) glo *= 0.5;
           side = 1;
         } else {
@@ -146,6 +184,7 @@ void ShipSimulation::step() {
       taken = hi;
       ++st.located_breaks;
     }
+    clock.lap(profile_.iterate_s);
     // commit at the end of what was taken
     const CommitStats cs =
         ice_->commit(hull(), a.eval, a.state.eta, a.state.twist(), t0 + done + taken);
@@ -154,20 +193,35 @@ void ShipSimulation::step() {
     counters_.far_conflicts += static_cast<long>(cs.far_conflicts);
     s = a.state;
     forces_ = a.forces;
-    eval_ = std::move(a.eval);
-    if (cs.breaks > 0 || cs.cleared_nodes > 0) reevaluate(s);
+    std::swap(eval_, a.eval);   // (a.eval's buffers serve the next advance)
+    if (cs.breaks > 0 || cs.cleared_nodes > 0) {
+      clock.restart();
+      reevaluate(s);
+      clock.lap(profile_.reevaluate_s);
+    }
     start_ratio = ratio_of(eval_);
     done += taken;
     if (dt - done < 1e-9 * dt) break;
   }
   state_ = s;
   ++counters_.steps;
+  // ice far behind, kept with less detail every 10 s (IceSheetSpec)
+  const IceSheetSpec& sheet = scenario_.sheet;
+  if (sheet.forget_distance > 0) {
+    const long every = std::max(1L, std::lround(10.0 / dt));
+    if (counters_.steps % every == 0)
+      ice_->forget_far(hull(), state_.eta.position(), sheet.forget_distance, sheet.forget_tolerance);
+  }
   counters_.iterations += st.iterations;
   if (!st.converged) ++counters_.nonconverged_steps;
   counters_.breaks += static_cast<long>(st.breaks);
   counters_.located_breaks += st.located_breaks;
   last_ = st;
   check_finite(state_, forces_);
+  ++profile_.steps;
+  profile_.contact_nodes += static_cast<long>(eval_.contacts.nodes_in_contact());
+  profile_.zones += static_cast<long>(eval_.contacts.zones.size());
+  total.lap(profile_.step_s);
 }
 
 void ShipSimulation::check_finite(const KinematicState& s, const ForceBuffers& f) const {

@@ -3,6 +3,7 @@
 #include "levelice/ice/icebreaking.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <numbers>
@@ -34,20 +35,45 @@ namespace {
 // Where the edge segment p_out -> p_in (B) crosses the waterline: the crossing
 // nearest to p_in.  Falls back to p_out when it lies on the waterline.
 Vec2 waterline_crossing(const Hull& hull, const Vec2& p_out, const Vec2& p_in) {
-  const Vec2 d = p_in - p_out;
-  double best_t = -1;
-  for (const HullSegment& s : hull.segments()) {
-    const Vec2 e = s.b - s.a;
-    const double den = cross(d, e);
-    if (std::abs(den) < 1e-300) continue;
-    const Vec2 w = s.a - p_out;
-    const double t = cross(w, e) / den;   // along p_out -> p_in
-    const double u = cross(w, d) / den;   // along the hull segment
-    if (t >= 0 && t <= 1 && u >= 0 && u <= 1 && t > best_t) best_t = t;
-  }
+  const double best_t = hull.last_crossing(p_out, p_in);
   if (best_t < 0) return hull.closest_boundary_point(p_out);
-  return p_out + best_t * d;
+  return p_out + best_t * (p_in - p_out);
 }
+
+// Contact zones from the list of the nodes strictly inside the hull, in key
+// order (MODEL.md §4.1): runs of consecutive inside nodes, each starting
+// where the previous node is outside, in the list's order.
+// `is_inside(id)` must answer membership in `inside` (kNone: false).
+template <class IsInside>
+void build_zones(const IceEdge& edge, const Hull& hull, const PoseFrame& fr,
+                 const std::vector<IceEdge::NodeId>& inside, const IsInside& is_inside,
+                 ContactSet& out) {
+  std::size_t nz = 0;
+  for (IceEdge::NodeId id : inside) {
+    if (is_inside(edge.prev(id))) continue;
+    if (nz == out.zones.size()) out.zones.emplace_back();
+    ContactZone& z = out.zones[nz++];
+    z.nodes.clear();
+    z.path_B.clear();
+    const IceEdge::NodeId before = edge.prev(id);
+    IceEdge::NodeId last = id;
+    for (IceEdge::NodeId k = id; is_inside(k); k = edge.next(k)) {
+      z.nodes.push_back(k);
+      last = k;
+    }
+    const IceEdge::NodeId after = edge.next(last);
+    if (before != IceEdge::kNone)
+      z.path_B.push_back(waterline_crossing(hull, fr.to_body(edge.position(before)),
+                                            fr.to_body(edge.position(id))));
+    for (IceEdge::NodeId k : z.nodes) z.path_B.push_back(fr.to_body(edge.position(k)));
+    if (after != IceEdge::kNone)
+      z.path_B.push_back(waterline_crossing(hull, fr.to_body(edge.position(after)),
+                                            fr.to_body(edge.position(last))));
+  }
+  out.zones.resize(nz);
+}
+
+constexpr double kCacheSlack = 1e-6;  // m, allowance for rounding in the cache's bounds
 
 }  // namespace
 
@@ -56,6 +82,7 @@ ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pos
   ContactScratch local;
   ContactScratch& sc = scratch ? *scratch : local;
   ContactSet out;
+  const PoseFrame fr(pose);
   Box2 box = hull_box_earth(hull, pose);
   box.inflate(1e-3);
   edge.query_segments(box, sc.segments);
@@ -67,39 +94,187 @@ ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pos
     sc.inside.push_back(id);
     if (edge.next(id) != IceEdge::kNone) sc.inside.push_back(edge.next(id));
   }
-  std::sort(sc.inside.begin(), sc.inside.end());
+  // in key order (IceEdge: the order results depend on)
+  auto by_key = [&](IceEdge::NodeId a, IceEdge::NodeId b) { return edge.key(a) < edge.key(b); };
+  std::sort(sc.inside.begin(), sc.inside.end(), by_key);
   sc.inside.erase(std::unique(sc.inside.begin(), sc.inside.end()), sc.inside.end());
   // keep those strictly inside the hull (sorted order is kept)
   sc.inside.erase(std::remove_if(sc.inside.begin(), sc.inside.end(),
                                  [&](IceEdge::NodeId id) {
-                                   return !hull.contains(pose.to_body(edge.position(id)));
+                                   return !hull.contains(fr.to_body(edge.position(id)));
                                  }),
                   sc.inside.end());
   auto is_inside = [&](IceEdge::NodeId id) {
-    return id != IceEdge::kNone && std::binary_search(sc.inside.begin(), sc.inside.end(), id);
+    return id != IceEdge::kNone &&
+           std::binary_search(sc.inside.begin(), sc.inside.end(), id, by_key);
   };
-
-  // runs of consecutive inside nodes; each starts where prev is outside
-  for (IceEdge::NodeId id : sc.inside) {
-    if (is_inside(edge.prev(id))) continue;
-    ContactZone z;
-    const IceEdge::NodeId before = edge.prev(id);
-    IceEdge::NodeId last = id;
-    for (IceEdge::NodeId k = id; is_inside(k); k = edge.next(k)) {
-      z.nodes.push_back(k);
-      last = k;
-    }
-    const IceEdge::NodeId after = edge.next(last);
-    if (before != IceEdge::kNone)
-      z.path_B.push_back(waterline_crossing(hull, pose.to_body(edge.position(before)),
-                                            pose.to_body(edge.position(id))));
-    for (IceEdge::NodeId k : z.nodes) z.path_B.push_back(pose.to_body(edge.position(k)));
-    if (after != IceEdge::kNone)
-      z.path_B.push_back(waterline_crossing(hull, pose.to_body(edge.position(after)),
-                                            pose.to_body(edge.position(last))));
-    out.zones.push_back(std::move(z));
-  }
+  build_zones(edge, hull, fr, sc.inside, is_inside, out);
   return out;
+}
+
+// -- the contact cache ----------------------------------------------------------
+
+void ContactCache::grow(std::size_t pool) {
+  if (gen_.size() >= pool) return;
+  gen_.resize(pool, 0);
+  visit_.resize(pool, 0);
+  in_stamp_.resize(pool, 0);
+}
+
+std::uint32_t ContactCache::next_visit() {
+  if (++visit_stamp_ == 0) {   // wrapped: start the stamps again
+    std::fill(visit_.begin(), visit_.end(), 0);
+    visit_stamp_ = 1;
+  }
+  return visit_stamp_;
+}
+
+bool ContactCache::classify(const IceEdge& edge, const Hull& hull, IceEdge::NodeId id, double& d,
+                            bool& in) const {
+  const Vec2 p = ref_frame_.to_body(edge.position(id));
+  // distance to the hull's box first: most nodes are farther than M
+  const Box2& hb = hull.bounds();
+  const double bx = std::max({hb.lo.x() - p.x(), p.x() - hb.hi.x(), 0.0});
+  const double by = std::max({hb.lo.y() - p.y(), p.y() - hb.hi.y(), 0.0});
+  if (bx * bx + by * by > margin_ * margin_) return false;
+  const std::size_t j = hull.nearest_segment(p, &d);
+  // the side, from the pseudonormal at the nearest point (the outward
+  // normal of the segment, or the bisector at a node), where it is
+  // unambiguous
+  in = false;
+  if (d > 4 * kCacheSlack) {
+    const HullSegment& sg = hull.segment(j);
+    const double along = (p - sg.a).dot(sg.t);
+    if (along <= 0) in = (p - sg.a).dot(hull.bisector(j)) > 0;
+    else if (along >= sg.length) in = (p - sg.b).dot(hull.bisector((j + 1) % hull.size())) > 0;
+    else in = (p - sg.a).dot(sg.n) < 0;
+  }
+  if (!in && d > margin_) return false;   // inside nodes are all kept, however deep
+  // side undecided (on the waterline): tested at every search
+  d = d > 4 * kCacheSlack ? d - kCacheSlack : -1.0;
+  return true;
+}
+
+void ContactCache::follow(const IceEdge& edge, const Hull& hull) {
+  if (!valid_) { seen_ = edge.edit_count(); return; }
+  if (seen_ < edge.edit_log_start()) { valid_ = false; return; }   // edits lost: rebuild
+  const std::vector<IceEdge::NodeId>& log = edge.edit_log();
+  const std::size_t from = static_cast<std::size_t>(seen_ - edge.edit_log_start());
+  seen_ = edge.edit_count();
+  if (from >= log.size()) return;
+  grow(edge.pool_size());
+  // each edited node once, at its present position: older entries go stale
+  const std::uint32_t stamp = next_visit();
+  edited_.clear();
+  for (std::size_t k = from; k < log.size(); ++k) {
+    const IceEdge::NodeId id = log[k];
+    if (visit_[id] == stamp) continue;
+    visit_[id] = stamp;
+    edited_.push_back(id);
+  }
+  auto by_d = [](const Entry& a, const Entry& b) { return a.d != b.d ? a.d < b.d : a.id < b.id; };
+  for (IceEdge::NodeId id : edited_) {
+    ++gen_[id];
+    ++stale_;   // (at most one entry of it was current)
+    double d;
+    bool in;
+    if (!edge.alive(id) || !classify(edge, hull, id, d, in)) continue;
+    const Entry e{d, id, gen_[id]};
+    if (in) inner_.push_back(e);
+    else added_.insert(std::upper_bound(added_.begin(), added_.end(), e, by_d), e);
+  }
+  if (stale_ > 512 || added_.size() > 512) valid_ = false;
+}
+
+double ContactCache::bound(const Pose2& p) const {
+  const double move = std::hypot(p.x - ref_.x, p.y - ref_.y);
+  return move + std::abs(p.psi - ref_.psi) * (rho_ + move) + kCacheSlack;
+}
+
+void ContactCache::rebuild(const IceEdge& edge, const Hull& hull, const Pose2& pose) {
+  near_.clear();
+  added_.clear();
+  inner_.clear();
+  stale_ = 0;
+  grow(edge.pool_size());
+  const std::uint32_t stamp = next_visit();
+  ref_ = pose;
+  ref_frame_ = PoseFrame(pose);
+  rho_ = hull.radius() + margin_;
+  seen_ = edge.edit_count();
+  Box2 box = hull_box_earth(hull, pose);
+  box.inflate(margin_ + 1e-3);
+  edge.query_segments_unsorted(box, segments_);
+  auto consider = [&](IceEdge::NodeId id) {
+    if (visit_[id] == stamp) return;
+    visit_[id] = stamp;
+    double d;
+    bool in;
+    if (!classify(edge, hull, id, d, in)) return;
+    (in ? inner_ : near_).push_back({d, id, gen_[id]});
+  };
+  for (IceEdge::NodeId id : segments_) {
+    consider(id);
+    if (edge.next(id) != IceEdge::kNone) consider(edge.next(id));
+  }
+  auto by_d = [](const Entry& a, const Entry& b) { return a.d != b.d ? a.d < b.d : a.id < b.id; };
+  std::sort(near_.begin(), near_.end(), by_d);
+  valid_ = true;
+  ++rebuilds_;
+}
+
+ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose,
+                         ContactCache& cache) {
+  ContactSet out;
+  find_contacts(edge, hull, pose, cache, out);
+  return out;
+}
+
+void find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose, ContactCache& cache,
+                   ContactSet& out) {
+  cache.follow(edge, hull);
+  double delta = cache.valid_ ? cache.bound(pose) : 0;
+  if (!cache.valid_ || delta >= 0.5 * cache.margin_) {
+    cache.rebuild(edge, hull, pose);
+    delta = cache.bound(pose);
+  }
+  const PoseFrame fr(pose);
+  std::vector<IceEdge::NodeId>& inside = cache.inside_;
+  inside.clear();
+  long tested = 0;
+  auto test = [&](IceEdge::NodeId id) {
+    ++tested;
+    if (hull.contains(fr.to_body(edge.position(id)))) inside.push_back(id);
+  };
+  // outside (or on the waterline) at the rebuild: tested if they can have
+  // come in; inside deeper than the pose can have moved: inside still
+  for (const ContactCache::Entry& e : cache.near_) {
+    if (e.d > delta) break;
+    if (cache.gen_[e.id] == e.gen) test(e.id);
+  }
+  for (const ContactCache::Entry& e : cache.added_) {
+    if (e.d > delta) break;
+    if (cache.gen_[e.id] == e.gen) test(e.id);
+  }
+  for (const ContactCache::Entry& e : cache.inner_) {
+    if (cache.gen_[e.id] != e.gen) continue;
+    if (e.d > delta) inside.push_back(e.id);
+    else test(e.id);
+  }
+  cache.tested_ += tested;
+  out.candidates = static_cast<std::size_t>(tested);
+  // zones in key order (IceEdge: the order results depend on)
+  std::sort(inside.begin(), inside.end(),
+            [&](IceEdge::NodeId a, IceEdge::NodeId b) { return edge.key(a) < edge.key(b); });
+  if (++cache.in_count_ == 0) {
+    std::fill(cache.in_stamp_.begin(), cache.in_stamp_.end(), 0);
+    cache.in_count_ = 1;
+  }
+  for (IceEdge::NodeId id : inside) cache.in_stamp_[id] = cache.in_count_;
+  auto is_inside = [&](IceEdge::NodeId id) {
+    return id != IceEdge::kNone && id < cache.in_stamp_.size() && cache.in_stamp_[id] == cache.in_count_;
+  };
+  build_zones(edge, hull, fr, inside, is_inside, out);
 }
 
 // -- contact area -------------------------------------------------------------
@@ -110,11 +285,12 @@ double contact_area_triangle(double lc, double lh, double phi, double h) {
   return 0.5 * (lh + lh * (lc - h / std::tan(phi)) / lc) * h / std::sin(phi);  // Eq. 4
 }
 
-double contact_area_linear(double d0, double d1, double len, double phi, double h) {
+namespace {
+// contact_area_linear with sin phi and cos phi given
+double area_linear(double d0, double d1, double len, double s, double c, double h) {
   if (len <= 0) return 0;
   d0 = std::max(d0, 0.0);
   d1 = std::max(d1, 0.0);
-  const double s = std::sin(phi), c = std::cos(phi);
   const double cap = h / s;                 // slope length of the full thickness
   const double dstar = h * c / s;           // depth where the contact reaches it
   const double lo = std::min(d0, d1), hi = std::max(d0, d1);
@@ -122,6 +298,11 @@ double contact_area_linear(double d0, double d1, double len, double phi, double 
   if (hi <= dstar) return len * 0.5 * (d0 + d1) / c;
   const double below = (dstar - lo) / (hi - lo);   // fraction of the piece with d < d*
   return len * (below * 0.5 * (lo + dstar) / c + (1 - below) * cap);
+}
+}  // namespace
+
+double contact_area_linear(double d0, double d1, double len, double phi, double h) {
+  return area_linear(d0, d1, len, std::sin(phi), std::cos(phi), h);
 }
 
 // -- evaluation -----------------------------------------------------------------
@@ -133,13 +314,26 @@ struct SegmentAccumulator {
   double area = 0, area_s = 0, depth = 0, s_lo = 1e300, s_hi = -1e300;
 };
 
+// The segments a zone touches, in the order first touched (a few: kept on
+// the stack, more spill into a vector).
 struct ZoneAccumulator {
-  std::vector<SegmentAccumulator> acc;
+  static constexpr std::size_t kFixed = 48;
+  std::array<SegmentAccumulator, kFixed> fixed;
+  std::size_t n = 0;
+  std::vector<SegmentAccumulator> extra;
+  void clear() { n = 0; extra.clear(); }
   SegmentAccumulator& at(std::size_t j) {
-    for (auto& a : acc)
+    for (std::size_t i = 0; i < n; ++i)
+      if (fixed[i].segment == j) return fixed[i];
+    for (auto& a : extra)
       if (a.segment == j) return a;
-    acc.push_back({j});
-    return acc.back();
+    if (n < kFixed) { fixed[n] = SegmentAccumulator{j}; return fixed[n++]; }
+    extra.push_back({j});
+    return extra.back();
+  }
+  template <class F> void for_each(F&& f) const {
+    for (std::size_t i = 0; i < n; ++i) f(fixed[i]);
+    for (const auto& a : extra) f(a);
   }
 };
 
@@ -154,7 +348,7 @@ void integrate_piece(const Hull& hull, double h, const Vec2& q0, const Vec2& q1,
   const double s0 = (q0 - sg.a).dot(sg.t), s1 = (q1 - sg.a).dot(sg.t);
   const double d0 = std::max(0.0, -(q0 - sg.a).dot(sg.n));
   const double d1 = std::max(0.0, -(q1 - sg.a).dot(sg.n));
-  const double area = (s0 - s1) * contact_area_linear(d0, d1, 1.0, sg.slope, h);
+  const double area = (s0 - s1) * area_linear(d0, d1, 1.0, sg.sin_phi, sg.cos_phi, h);
   SegmentAccumulator& a = za.at(j);
   a.area += area;
   a.area_s += area * 0.5 * (s0 + s1);
@@ -169,10 +363,10 @@ void integrate_piece(const Hull& hull, double h, const Vec2& q0, const Vec2& q1,
 // segment the path leaves, P -> m for the one it enters.  A symmetric
 // penetration of a sharp stem therefore splits exactly in two halves
 // (MODEL.md §10.5).
-void integrate_split(const Hull& hull, double h, const Vec2& q0, const Vec2& q1, int depth,
-                     ZoneAccumulator& za) {
+// j0, j1: the nearest segments of q0 and q1 (Hull::nearest_segment).
+void integrate_split(const Hull& hull, double h, const Vec2& q0, const Vec2& q1, std::size_t j0,
+                     std::size_t j1, int depth, ZoneAccumulator& za) {
   const std::size_t n = hull.size();
-  const std::size_t j0 = hull.nearest_segment(q0), j1 = hull.nearest_segment(q1);
   if (j0 == j1) { integrate_piece(hull, h, q0, q1, j0, za); return; }
   std::size_t shared = n;  // node between adjacent segments
   if (j1 == (j0 + 1) % n) shared = j1;
@@ -196,8 +390,9 @@ void integrate_split(const Hull& hull, double h, const Vec2& q0, const Vec2& q1,
   }
   if (depth < 6) {
     const Vec2 m = 0.5 * (q0 + q1);
-    integrate_split(hull, h, q0, m, depth + 1, za);
-    integrate_split(hull, h, m, q1, depth + 1, za);
+    const std::size_t jm = hull.nearest_segment(m);
+    integrate_split(hull, h, q0, m, j0, jm, depth + 1, za);
+    integrate_split(hull, h, m, q1, jm, j1, depth + 1, za);
     return;
   }
   integrate_piece(hull, h, q0, q1, hull.nearest_segment(0.5 * (q0 + q1)), za);
@@ -233,20 +428,42 @@ double opening_angle(const IceEdge& edge, IceEdge::NodeId centre, double radius,
 IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge& edge,
                               const ContactSet& contacts, const Pose2& pose, const Twist2& nu,
                               const Vec2& ice_velocity_E) {
+  IceLoads out;
+  evaluate_icebreaking(model, hull, edge, contacts, pose, nu, ice_velocity_E, out);
+  return out;
+}
+
+void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge& edge,
+                          const ContactSet& contacts, const Pose2& pose, const Twist2& nu,
+                          const Vec2& ice_velocity_E, IceLoads& out) {
   const IceProperties& ice = model.ice;
   const double h = ice.thickness;
   const Vec2 v_ice_B = pose.rotate_to_body(ice_velocity_E);
-  IceLoads out;
-  out.zones.reserve(contacts.zones.size());
+  const PoseFrame fr(pose);
+  out.tau = Vec3::Zero();
+  out.area = 0;
+  out.zones.resize(contacts.zones.size());
   ZoneAccumulator za;
-  for (const ContactZone& zone : contacts.zones) {
-    ZoneLoad zl;
-    za.acc.clear();
-    for (std::size_t k = 0; k + 1 < zone.path_B.size(); ++k)
-      integrate_split(hull, h, zone.path_B[k], zone.path_B[k + 1], 0, za);
+  for (std::size_t kz = 0; kz < contacts.zones.size(); ++kz) {
+    const ContactZone& zone = contacts.zones[kz];
+    // a fresh ZoneLoad that keeps its segments' buffer
+    ZoneLoad& zl = out.zones[kz];
+    {
+      std::vector<SegmentLoad> buffer = std::move(zl.segments);
+      buffer.clear();
+      zl = ZoneLoad{};
+      zl.segments = std::move(buffer);
+    }
+    za.clear();
+    std::size_t j_next = zone.path_B.empty() ? 0 : hull.nearest_segment(zone.path_B[0]);
+    for (std::size_t k = 0; k + 1 < zone.path_B.size(); ++k) {
+      const std::size_t j0 = j_next;
+      j_next = hull.nearest_segment(zone.path_B[k + 1]);
+      integrate_split(hull, h, zone.path_B[k], zone.path_B[k + 1], j0, j_next, 0, za);
+    }
 
-    for (const SegmentAccumulator& a : za.acc) {
-      if (a.area <= 0) continue;
+    za.for_each([&](const SegmentAccumulator& a) {
+      if (a.area <= 0) return;
       const HullSegment& sg = hull.segment(a.segment);
       SegmentLoad sl;
       sl.segment = a.segment;
@@ -273,11 +490,11 @@ IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const Ice
       zl.force_B += sl.force_B;
       zl.moment += cross(sl.point_B, sl.force_B);
       zl.segments.push_back(sl);
-    }
+    });
 
     // wedge: icebreaking radius at the first and last contact nodes (Eq. 1)
-    const Vec2 first_B = pose.to_body(edge.position(zone.nodes.front()));
-    const Vec2 last_B = pose.to_body(edge.position(zone.nodes.back()));
+    const Vec2 first_B = fr.to_body(edge.position(zone.nodes.front()));
+    const Vec2 last_B = fr.to_body(edge.position(zone.nodes.back()));
     zl.first_E = edge.position(zone.nodes.front());
     zl.last_E = edge.position(zone.nodes.back());
     zl.radius_first = icebreaking_radius(ice, model.char_length,
@@ -292,9 +509,7 @@ IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const Ice
     out.tau(1) += zl.force_B.y();
     out.tau(2) += zl.moment;
     out.area += zl.area;
-    out.zones.push_back(std::move(zl));
   }
-  return out;
 }
 
 }  // namespace levelice

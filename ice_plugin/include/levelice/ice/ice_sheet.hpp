@@ -19,6 +19,25 @@ struct IceEvaluation {
   IceLoads loads;
 };
 
+/// Where the ice operations spend their time (STYLE.md 13): wall time per
+/// stage (steady_clock, s) and counters, accumulated since construction.
+/// Reading the clock never changes a result; IceSheet::set_timing(false)
+/// stops the clock reads (the counters still count).
+struct IceProfile {
+  double refine_s = 0;     ///< prepare(): refinement of the edge near the hull
+  double contacts_s = 0;   ///< evaluate(): find_contacts (broadphase, point in hull, zones)
+  double loads_s = 0;      ///< evaluate(): evaluate_icebreaking (areas, forces, wedges)
+  double commit_s = 0;     ///< commit(): wedge removal and crushed-ice clearing
+  long evaluations = 0;    ///< evaluate() calls
+  long contact_nodes = 0;  ///< ice nodes in contact, over all evaluations
+  long tested_nodes = 0;   ///< nodes tested against the hull polygon, over all evaluations
+  long cache_rebuilds = 0; ///< rebuilds of the contact cache (ContactCache)
+  long commits = 0;        ///< commit() calls
+  long refined_nodes = 0;  ///< nodes added by prepare()
+  long forgotten_nodes = 0;  ///< nodes removed by forget_far()
+  double forget_s = 0;     ///< forget_far()
+};
+
 class IceSheet {
  public:
   IceSheet(const IceModel& model, IceEdge edge) : model_(model), edge_(std::move(edge)) {}
@@ -38,10 +57,20 @@ class IceSheet {
   std::size_t prepare(const Hull& hull, const Pose2& pose, double margin);
   /// Pure: contacts and loads at (pose, nu).
   IceEvaluation evaluate(const Hull& hull, const Pose2& pose, const Twist2& nu) const;
+  /// Same, into `out` (its buffers are reused: no allocation once warm).
+  void evaluate(const Hull& hull, const Pose2& pose, const Twist2& nu, IceEvaluation& out) const;
+  /// Forgets detail of the ice farther than keep_distance from centre_E
+  /// (IceEdge::forget_far); returns the nodes removed.
+  std::size_t forget_far(const Hull& hull, const Vec2& centre_E, double keep_distance,
+                         double tolerance);
   /// Commits bending failures and clears crushed ice; the breaks are
   /// appended to the log (see take_breaks()).
   CommitStats commit(const Hull& hull, const IceEvaluation& eval, const Pose2& pose,
                      const Twist2& nu, double time);
+
+  const IceProfile& profile() const { return profile_; }
+  /// Turns the stage clock on or off (on by default); counters always count.
+  void set_timing(bool on) { timing_ = on; }
 
   /// Breaks since the last call (the caller records them).
   std::vector<BreakEvent> take_breaks() { return std::exchange(breaks_, {}); }
@@ -52,7 +81,9 @@ class IceSheet {
  private:
   IceModel model_;
   IceEdge edge_;
-  mutable ContactScratch scratch_;
+  mutable ContactCache cache_;
+  mutable IceProfile profile_;
+  bool timing_ = true;
   std::vector<BreakEvent> breaks_;
 };
 
