@@ -85,7 +85,8 @@ int calibrate_command(const CalibrateArgs& a) {
   require(speeds.size() >= 2, "--speeds", a.speeds, "needs at least two speeds for two unknowns (Cl, Cv)");
   for (double v : speeds) require(v > 0 && v <= 15, "--speeds", a.speeds, "speeds must be in (0, 15] m/s");
   for (double v : cls) require(v > 0 && v <= 2, "--cl", a.cl, "Cl must be in (0, 2]");
-  for (double v : cvs) require(v > -1 && v < 1, "--cv", a.cv, "Cv must be in (-1, 1) s/m");
+  for (double v : cvs)
+    require(v > -1 && v <= 0, "--cv", a.cv, "Cv (ice.radius_cv of Eq. 1) must be in (-1, 0] s/m");
   for (double v : angles) require(v >= 0 && v < 60, "--angles", a.angles, "inclinations must be in [0, 60) deg");
   const std::vector<double> thicknesses =
       a.thicknesses.empty() ? std::vector<double>{base.ice.thickness} : parse_values("--thicknesses", a.thicknesses);
