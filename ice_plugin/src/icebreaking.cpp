@@ -148,7 +148,50 @@ void integrate_split(const Hull& hull, const AreaLaw& law, const Vec2& q0, const
     integrate_split(hull, law, m, q1, jm, j1, depth + 1, za);
     return;
   }
-  integrate_piece(hull, law, q0, q1, hull.nearest_segment(0.5 * (q0 + q1)), za);
+  // No bisector crossing found at the finest split: q0 and q1 lie in the
+  // regions of segments that are not neighbours (behind a sharp corner, past
+  // the point where the bisectors of neighbouring nodes meet, the regions of
+  // the corner's short segments end), or in neighbours whose shared bisector
+  // the piece does not cross.  Close the piece through the nodes in between
+  // by a fan from its midpoint m: j0 gets q0 -> m -> its node towards j1,
+  // each segment between gets the triangle from m to its two nodes, j1 gets
+  // its node -> m -> q1, the short way round the waterline (MODEL.md section
+  // 12, decision 2).  Without the fan the piece went to one segment unclosed
+  // and the corner segments' share was lost.  m is where the piece meets the
+  // boundary between j0's and j1's regions (equal distance to the two
+  // segments, by bisection), so a symmetric bite stays symmetric.
+  const auto distance = [&](const Vec2& p, std::size_t j) {
+    const HullSegment& sg = hull.segment(j);
+    const double s = std::clamp((p - sg.a).dot(sg.t), 0.0, sg.length);
+    return (p - (sg.a + s * sg.t)).norm();
+  };
+  double lo = 0, hi = 1;
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    const Vec2 p = q0 + mid * (q1 - q0);
+    (distance(p, j0) <= distance(p, j1) ? lo : hi) = mid;
+  }
+  const Vec2 m = q0 + 0.5 * (lo + hi) * (q1 - q0);
+  const std::size_t forward = (j1 + n - j0) % n;  // segments from j0 to j1 walking +index
+  integrate_piece(hull, law, q0, m, j0, za);
+  if (n - forward <= forward) {  // walking -index: j0's first node, then down to j1's second
+    integrate_piece(hull, law, m, hull.node(j0), j0, za);
+    for (std::size_t k = 1; k < n - forward; ++k) {
+      const std::size_t i = (j0 + n - k) % n;
+      integrate_piece(hull, law, hull.node((i + 1) % n), m, i, za);
+      integrate_piece(hull, law, m, hull.node(i), i, za);
+    }
+    integrate_piece(hull, law, hull.node((j1 + 1) % n), m, j1, za);
+  } else {  // walking +index: j0's second node, then up to j1's first
+    integrate_piece(hull, law, m, hull.node((j0 + 1) % n), j0, za);
+    for (std::size_t k = 1; k < forward; ++k) {
+      const std::size_t i = (j0 + k) % n;
+      integrate_piece(hull, law, hull.node(i), m, i, za);
+      integrate_piece(hull, law, m, hull.node((i + 1) % n), i, za);
+    }
+    integrate_piece(hull, law, hull.node(j1), m, j1, za);
+  }
+  integrate_piece(hull, law, m, q1, j1, za);
 }
 
 double normal_velocity_at(const Hull& hull, const Vec2& p_B, const Twist2& nu,
