@@ -136,12 +136,6 @@ Hull Hull::make(const std::vector<Vec2>& points, const std::vector<double>& slop
   return h;
 }
 
-long Hull::Grid::cell(const Vec2& p) const {
-  const double fx = (p.x() - x0) / h, fy = (p.y() - y0) / h;
-  if (!(fx >= 0 && fy >= 0 && fx < static_cast<double>(nx) && fy < static_cast<double>(ny))) return -1;
-  return static_cast<long>(fy) * nx + static_cast<long>(fx);
-}
-
 void Hull::build_grid() {
   // about 512 cells along the hull's larger side; a margin of 32 cells (at
   // least 2 m) around the box, where contact nodes come near

@@ -74,7 +74,10 @@ struct ZoneAccumulator {
   std::vector<SegmentAccumulator> extra;
   void clear() { n = 0; extra.clear(); }
   SegmentAccumulator& at(std::size_t j) {
-    for (std::size_t i = 0; i < n; ++i)
+    // newest first: a path walks along the waterline, so the segment is
+    // nearly always the last one touched (the segments are distinct, so the
+    // order of the search does not change which entry is found)
+    for (std::size_t i = n; i-- > 0;)
       if (fixed[i].segment == j) return fixed[i];
     for (auto& a : extra)
       if (a.segment == j) return a;
@@ -241,7 +244,9 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
     return hull.arc_start(j) + std::clamp((p_B - sg.a).dot(sg.t), 0.0, sg.length);
   };
   auto arc_step = [&](double from, double to) {
-    double d = std::fmod(to - from, perimeter);
+    // fmod(x, P) is x itself for |x| < P (exactly): called only beyond
+    double d = to - from;
+    if (!(std::abs(d) < perimeter)) d = std::fmod(d, perimeter);
     if (d > perimeter / 2) d -= perimeter;
     if (d <= -perimeter / 2) d += perimeter;
     return d;

@@ -114,7 +114,11 @@ class Hull {
     std::vector<std::uint8_t> side;     // per cell: 0 near the waterline, 1 surely inside, 2 surely outside
     std::vector<std::uint32_t> tstart, tlist;  // per cell: the segments touching it
     std::vector<float> dlo;             // per cell: a lower bound of the distance to the waterline
-    long cell(const Vec2& p) const;     // -1 outside the grid
+    long cell(const Vec2& p) const {    // -1 outside the grid
+      const double fx = (p.x() - x0) / h, fy = (p.y() - y0) / h;
+      if (!(fx >= 0 && fy >= 0 && fx < static_cast<double>(nx) && fy < static_cast<double>(ny))) return -1;
+      return static_cast<long>(fy) * nx + static_cast<long>(fx);
+    }
   };
   Grid grid_;
   void build_grid();
