@@ -9,6 +9,27 @@
 #include <numbers>
 
 namespace levelice {
+namespace {
+
+// The bytes of std::to_chars(p, ..., v) (the shortest round trip), faster
+// for the whole numbers below 1e5 that many columns hold (counts, flags,
+// zeros): their shortest form is the integer's digits (with n <= 5 digits
+// the exponent form, at least 5 characters, never is shorter).  A signed
+// zero keeps its sign ("-0").
+char* put_number(char* p, char* end, double v) {
+  if (v == 0) {
+    if (std::signbit(v)) *p++ = '-';
+    *p++ = '0';
+    return p;
+  }
+  if (std::abs(v) < 1e5) {
+    const long i = static_cast<long>(v);
+    if (static_cast<double>(i) == v) return std::to_chars(p, end, i).ptr;
+  }
+  return std::to_chars(p, end, v).ptr;
+}
+
+}  // namespace
 
 TimeSeriesWriter::TimeSeriesWriter(std::ostream& out) : out_(out) {}
 
@@ -67,8 +88,7 @@ void TimeSeriesWriter::row(const ShipSimulation& sim) {
   char buf[32];
   for (std::size_t i = 0; i < std::size(vals); ++i) {
     if (i) line_ += ',';
-    const auto r = std::to_chars(buf, buf + sizeof buf, vals[i]);
-    line_.append(buf, r.ptr);
+    line_.append(buf, put_number(buf, buf + sizeof buf, vals[i]));
   }
   line_ += '\n';
   out_ << line_;
