@@ -5,6 +5,7 @@
 #include "levelice/validation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -133,6 +134,8 @@ Hull Hull::make(const std::vector<Vec2>& points, const std::vector<double>& slop
     h.bisectors_[i] = b.norm() > 1e-12 ? Vec2(b.normalized()) : Vec2(h.segments_[i].t);
   }
   h.build_grid();
+  static std::atomic<std::uint64_t> next_uid{1};
+  h.uid_ = next_uid.fetch_add(1, std::memory_order_relaxed);
   return h;
 }
 
@@ -362,6 +365,36 @@ std::size_t Hull::nearest_segment(const Vec2& p, double* distance) const {
     if (d2 < best_d2) { best_d2 = d2; best = *it; }
   }
   if (distance) *distance = std::sqrt(best_d2);
+  return best;
+}
+
+std::size_t Hull::nearest_segment(const Vec2& p, NearestMemo& m) const {
+  const long c = grid_.cell(p);
+  if (m.hull == uid_ && m.cell == c && (p - m.p).norm() < m.radius) return m.j;
+  // nearest_segment's search (the same candidates in the same order, the
+  // same strict comparison), with the second smallest distance besides
+  std::size_t best = 0;
+  double best_d2 = std::numeric_limits<double>::infinity(), second_d2 = best_d2;
+  auto take = [&](std::size_t j) {
+    const double d2 = segment_distance_sq(segments_[j], p);
+    if (d2 < best_d2) { second_d2 = best_d2; best_d2 = d2; best = j; }
+    else if (d2 < second_d2) second_d2 = d2;   // (a tie: no radius)
+  };
+  if (c < 0) {
+    for (std::size_t j = 0; j < segments_.size(); ++j) take(j);
+  } else {
+    const std::uint32_t* it = grid_.list.data() + grid_.start[static_cast<std::size_t>(c)];
+    const std::uint32_t* end = grid_.list.data() + grid_.start[static_cast<std::size_t>(c) + 1];
+    for (; it != end; ++it) take(*it);
+  }
+  // the distances are computed within far less than 1e-9 m per metre of
+  // coordinates: the allowance covers their rounding and the motion's
+  const double slack = 1e-9 * (1.0 + radius_ + std::abs(p.x()) + std::abs(p.y()));
+  m.p = p;
+  m.cell = c;
+  m.radius = 0.5 * (std::sqrt(second_d2) - std::sqrt(best_d2)) - slack;
+  m.hull = uid_;
+  m.j = static_cast<std::uint32_t>(best);
   return best;
 }
 

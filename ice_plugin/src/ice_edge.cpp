@@ -2,6 +2,8 @@
 // consecutive segments; see the file comment of ice_edge.hpp).
 #include "levelice/ice/ice_edge.hpp"
 
+#include <atomic>
+
 #include <BulletCollision/BroadphaseCollision/btDbvt.h>
 
 #include <algorithm>
@@ -72,6 +74,11 @@ std::uint32_t of_data(const void* p) {
 }
 
 }  // namespace
+
+std::uint64_t IceEdge::new_uid() {
+  static std::atomic<std::uint64_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
+}
 
 IceEdge::IceEdge(const Vec2& from, const Vec2& to, double spacing)
     : spacing_(spacing), index_(std::make_unique<Index>()) {

@@ -67,7 +67,7 @@ void IceSheet::evaluate(const Hull& hull, const Pose2& pose, const Twist2& nu,
   const long rebuilds = cache_.rebuilds();
   find_contacts(edge_, hull, pose, cache_, e.contacts);
   lap(timing_, t, profile_.contacts_s);
-  evaluate_icebreaking(model_, hull, edge_, e.contacts, pose, nu, drift_E, e.loads);
+  evaluate_icebreaking(model_, hull, edge_, e.contacts, pose, nu, drift_E, e.loads, &memo_);
   lap(timing_, t, profile_.loads_s);
   ++profile_.evaluations;
   profile_.tested_nodes += static_cast<long>(e.contacts.candidates);

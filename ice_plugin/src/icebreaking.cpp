@@ -8,6 +8,7 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -154,9 +155,10 @@ void integrate_split(const Hull& hull, const AreaLaw& law, const Vec2& q0, const
   integrate_piece(hull, law, q0, q1, hull.nearest_segment(0.5 * (q0 + q1)), za);
 }
 
-double normal_velocity_at(const Hull& hull, const Vec2& p_B, const Twist2& nu,
+// j: the segment nearest to p_B
+double normal_velocity_at(const Hull& hull, const Vec2& p_B, std::size_t j, const Twist2& nu,
                           const Vec2& v_ice_B) {
-  const HullSegment& s = hull.segment(hull.nearest_segment(p_B));
+  const HullSegment& s = hull.segment(j);
   return (nu.point_velocity(p_B) - v_ice_B).dot(s.n);
 }
 
@@ -180,6 +182,45 @@ std::pair<Vec2, Vec2> chord_ends(const IceEdge& edge, IceEdge::NodeId centre, do
     return edge.position(k);
   };
   return {walk(false), walk(true)};
+}
+
+// chord_ends through a memo (LoadsMemo::Chords): the same end points.
+std::pair<Vec2, Vec2> chord_ends(const IceEdge& edge, IceEdge::NodeId centre, double radius,
+                                 std::size_t max_nodes, LoadsMemo::Chords& m) {
+  if (m.edge != edge.uid() || m.edits != edge.edit_count() || m.centre != centre || m.max_nodes != max_nodes) {
+    m = LoadsMemo::Chords{};
+    m.edge = edge.uid();
+    m.edits = edge.edit_count();
+    m.centre = centre;
+    m.max_nodes = max_nodes;
+  } else {
+    const double r2 = radius * radius;
+    const LoadsMemo::Walk& b = m.walk[0];
+    const LoadsMemo::Walk& f = m.walk[1];
+    if (b.end != IceEdge::kNone && f.end != IceEdge::kNone && b.passed < r2 && f.passed < r2 &&
+        (!b.by_radius || b.at >= r2) && (!f.by_radius || f.at >= r2))
+      return {edge.position(b.end), edge.position(f.end)};
+  }
+  // chord_ends' walks, remembering what a walk at another radius needs
+  const Vec2 c = edge.position(centre);
+  auto walk = [&](bool forward) {
+    LoadsMemo::Walk& w = m.walk[forward ? 1 : 0];
+    IceEdge::NodeId k = centre;
+    double passed = -std::numeric_limits<double>::infinity(), at = passed;
+    bool by_radius = false;
+    for (std::size_t i = 0; i < max_nodes; ++i) {
+      const IceEdge::NodeId nx = forward ? edge.next(k) : edge.prev(k);
+      if (nx == IceEdge::kNone) break;
+      passed = std::max(passed, at);   // (the centre's -inf: not compared)
+      k = nx;
+      at = (edge.position(k) - c).squaredNorm();
+      if (at >= radius * radius) { by_radius = true; break; }
+    }
+    w = LoadsMemo::Walk{k, passed, at, by_radius};
+    return edge.position(k);
+  };
+  const Vec2 back = walk(false);
+  return {back, walk(true)};
 }
 }  // namespace
 
@@ -228,6 +269,23 @@ IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const Ice
 void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge& edge,
                           const ContactSet& contacts, const Pose2& pose, const Twist2& nu,
                           const Vec2& ice_velocity_E, IceLoads& out) {
+  evaluate_icebreaking(model, hull, edge, contacts, pose, nu, ice_velocity_E, out, nullptr);
+}
+
+void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge& edge,
+                          const ContactSet& contacts, const Pose2& pose, const Twist2& nu,
+                          const Vec2& ice_velocity_E, IceLoads& out, LoadsMemo* memo) {
+  if (memo) {
+    if (memo->nodes.size() < edge.pool_size()) memo->nodes.resize(edge.pool_size());
+    if (memo->ends.size() < 2 * contacts.zones.size()) memo->ends.resize(2 * contacts.zones.size());
+  }
+  // Hull::nearest_segment, through the memo of node `id` (kNone: of the
+  // zone's crossing `end`) when there is one: the same answer
+  auto nearest = [&](const Vec2& p_B, IceEdge::NodeId id, std::size_t end) {
+    if (!memo) return hull.nearest_segment(p_B);
+    if (id != IceEdge::kNone && id < memo->nodes.size()) return hull.nearest_segment(p_B, memo->nodes[id]);
+    return hull.nearest_segment(p_B, memo->ends[end]);
+  };
   const IceProperties& mean_ice = model.ice;
   const bool uniform = model.conditions.uniform();
   const Vec2 v_ice_B = pose.rotate_to_body(ice_velocity_E);
@@ -283,11 +341,21 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
     // through the sheet.  So points that step back along the waterline
     // (from the last point kept) are left out of the integral (MODEL.md
     // section 12, decision 7).
-    std::size_t j_prev = zone.path_B.empty() ? 0 : hull.nearest_segment(zone.path_B[0]);
+    // the node at path point k (kNone: a crossing), for the memo: the path
+    // is the entry crossing (when the edge goes on before the first node),
+    // the nodes, the exit crossing
+    const std::size_t first_node =
+        !zone.nodes.empty() && edge.prev(zone.nodes.front()) != IceEdge::kNone ? 1 : 0;
+    auto node_at = [&](std::size_t k) {
+      return k >= first_node && k - first_node < zone.nodes.size() ? zone.nodes[k - first_node]
+                                                                    : IceEdge::kNone;
+    };
+    auto nearest_k = [&](std::size_t k) { return nearest(zone.path_B[k], node_at(k), 2 * kz + (k == 0 ? 0 : 1)); };
+    std::size_t j_prev = zone.path_B.empty() ? 0 : nearest_k(0);
     double arc_prev = zone.path_B.empty() ? 0 : hull_arc(zone.path_B[0], j_prev);
     std::size_t k_prev = 0;
     for (std::size_t k = 1; k < zone.path_B.size(); ++k) {
-      const std::size_t j = hull.nearest_segment(zone.path_B[k]);
+      const std::size_t j = nearest_k(k);
       const double arc = hull_arc(zone.path_B[k], j);
       if (k + 1 < zone.path_B.size() && arc_step(arc_prev, arc) > 0) continue;   // steps back
       integrate_split(hull, law, zone.path_B[k_prev], zone.path_B[k], j_prev, j, 0, za);
@@ -335,19 +403,29 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
     zl.last_E = edge.position(zone.nodes.back());
     // and the wedge's random factor (1 in uniform ice)
     zl.radius_factor = uniform ? 1.0 : model.conditions.radius_factor(zl.first_E);
+    const std::size_t j_first = nearest(first_B, zone.nodes.front(), 2 * kz);
+    const std::size_t j_last = nearest(last_B, zone.nodes.back(), 2 * kz + 1);
     zl.radius_first = zl.radius_factor *
-                      icebreaking_radius(ice, char_length, normal_velocity_at(hull, first_B, nu, v_ice_B));
+                      icebreaking_radius(ice, char_length, normal_velocity_at(hull, first_B, j_first, nu, v_ice_B));
     zl.radius_last = zl.radius_factor *
-                     icebreaking_radius(ice, char_length, normal_velocity_at(hull, last_B, nu, v_ice_B));
+                     icebreaking_radius(ice, char_length, normal_velocity_at(hull, last_B, j_last, nu, v_ice_B));
     // opening angle of the intact ice in front of the contact (decision 22):
     // "in front" is the side the zone pushes towards, its crushing-weighted
     // mean hull normal (along the centreline for a symmetric stem impact)
     Vec2 front_B = normal_sum_B;
     if (front_B.squaredNorm() <= 0)
-      front_B = hull.segment(hull.nearest_segment(fr.to_body(edge.position(centre)))).n;
+      front_B = hull.segment(nearest(fr.to_body(edge.position(centre)), centre, 2 * kz)).n;
     const Vec2 front_E = pose.rotate_to_earth(front_B.normalized());
-    zl.opening_angle = opening_angle_in_front(edge, centre, 0.5 * (zl.radius_first + zl.radius_last),
-                                              front_E);
+    // (opening_angle_in_front, through the memo when there is one)
+    const double radius = 0.5 * (zl.radius_first + zl.radius_last);
+    if (memo) {
+      if (memo->chords.size() < contacts.zones.size()) memo->chords.resize(contacts.zones.size());
+      const Vec2 c = edge.position(centre);
+      const auto [back, fwd] = chord_ends(edge, centre, radius, 100000, memo->chords[kz]);
+      zl.opening_angle = sector_in_front(fwd - c, back - c, front_E);
+    } else {
+      zl.opening_angle = opening_angle_in_front(edge, centre, radius, front_E);
+    }
     zl.failure_load = bending_failure_load(ice, zl.opening_angle);   // Eq. 10
 
     out.tau(0) += zl.force_B.x();

@@ -3,7 +3,8 @@
 // the scans over every segment, the contact cache against the plain contact
 // search along a prescribed transit with breaks, the chunked broadphase
 // against a brute-force box test, order keys against the ids the pool hands
-// out, and forgetting far ice against keeping it.
+// out, and forgetting far ice against keeping it; the memos of the loads'
+// evaluation (nearest segments, the opening angle's chords) against none.
 #include "../support/test_hulls.hpp"
 #include "levelice/ice/ice_edge.hpp"
 #include "levelice/ice/ice_sheet.hpp"
@@ -49,7 +50,56 @@ bool same_contacts(const ContactSet& a, const ContactSet& b) {
   return true;
 }
 
+// Every field of the loads, bit for bit.
+bool same_loads(const IceLoads& a, const IceLoads& b) {
+  if (a.tau != b.tau || a.area != b.area || a.zones.size() != b.zones.size()) return false;
+  for (std::size_t k = 0; k < a.zones.size(); ++k) {
+    const ZoneLoad& x = a.zones[k];
+    const ZoneLoad& y = b.zones[k];
+    if (x.area != y.area || x.crushing != y.crushing || x.vertical != y.vertical || x.force_B != y.force_B ||
+        x.moment != y.moment || x.radius_first != y.radius_first || x.radius_last != y.radius_last ||
+        x.opening_angle != y.opening_angle || x.radius_factor != y.radius_factor ||
+        x.thickness != y.thickness || x.failure_load != y.failure_load || x.first_E != y.first_E ||
+        x.last_E != y.last_E || x.segments.size() != y.segments.size())
+      return false;
+    for (std::size_t i = 0; i < x.segments.size(); ++i) {
+      const SegmentLoad& u = x.segments[i];
+      const SegmentLoad& v = y.segments[i];
+      if (u.segment != v.segment || u.area != v.area || u.depth != v.depth || u.length != v.length ||
+          u.point_B != v.point_B || u.vn != v.vn || u.vt != v.vt || u.crushing != v.crushing ||
+          u.friction_h != v.friction_h || u.friction_v != v.friction_v || u.horizontal != v.horizontal ||
+          u.vertical != v.vertical || u.force_B != v.force_B)
+        return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
+
+TEST_CASE("nearest_segment through a memo gives the scan's answer along wandering points",
+          "[hull][fast]") {
+  for (const Hull& h : {test::tor_viking_like_hull(), concave_hull(), test::wedge_hull(deg(30))}) {
+    std::mt19937_64 rng(11);
+    const Box2& b = h.bounds();
+    std::uniform_real_distribution<double> ux(b.lo.x() - 3, b.hi.x() + 3), uy(b.lo.y() - 3, b.hi.y() + 3);
+    std::uniform_real_distribution<double> unit(-1, 1);
+    std::uniform_int_distribution<int> scale(0, 9);
+    long mismatches = 0;
+    for (int walk = 0; walk < 400; ++walk) {
+      Hull::NearestMemo memo;
+      Vec2 p(ux(rng), uy(rng));
+      if (walk % 4 == 0) p = h.node(static_cast<std::size_t>(walk) % h.size());   // from a node
+      for (int i = 0; i < 100; ++i) {
+        // steps from 1e-9 m to 1 m, and now and then the point itself again
+        const double len = std::pow(10.0, -scale(rng));
+        if (i % 7 != 3) p += len * Vec2(unit(rng), unit(rng));
+        if (h.nearest_segment(p, memo) != h.nearest_scan(p)) ++mismatches;
+      }
+    }
+    CHECK(mismatches == 0);
+  }
+}
 
 TEST_CASE("the hull's query grid gives the scans' answers bit for bit", "[hull][fast]") {
   for (const Hull& h : {test::tor_viking_like_hull(), concave_hull(), test::wedge_hull(deg(30))}) {
@@ -90,7 +140,7 @@ TEST_CASE("the contact cache finds the plain search's contacts along a transit w
   const double dt = 0.01;
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> jitter(-2e-3, 2e-3);
-  long compared = 0, different = 0, contacts = 0, broadphase = 0;
+  long compared = 0, different = 0, different_loads = 0, contacts = 0, broadphase = 0;
   std::size_t breaks = 0;
   for (int k = 1; k <= 1200; ++k) {
     const double t = k * dt;
@@ -104,6 +154,10 @@ TEST_CASE("the contact cache finds the plain search's contacts along a transit w
       const ContactSet plain = find_contacts(sheet.edge(), hull, trial);
       ++compared;
       if (!same_contacts(ev.contacts, plain)) ++different;
+      // the sheet's loads (through its memos) are those of the plain evaluation
+      IceLoads plain_loads;
+      evaluate_icebreaking(sheet.model(), hull, sheet.edge(), plain, trial, nu, sheet.drift_E, plain_loads);
+      if (!same_loads(ev.loads, plain_loads)) ++different_loads;
       contacts += static_cast<long>(plain.nodes_in_contact());
       broadphase += static_cast<long>(plain.candidates);
     }
@@ -113,6 +167,7 @@ TEST_CASE("the contact cache finds the plain search's contacts along a transit w
   }
   INFO("breaks " << breaks << ", contact nodes " << contacts);
   CHECK(different == 0);
+  CHECK(different_loads == 0);
   CHECK(breaks > 100);       // the edge was edited a lot under the cache
   CHECK(contacts > 10000);
   CHECK(sheet.profile().cache_rebuilds > 10);

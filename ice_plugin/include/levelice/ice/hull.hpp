@@ -63,6 +63,23 @@ class Hull {
   bool contains(const Vec2& p_B) const;
   /// Index of the segment nearest to p_B and the distance to it (m).
   std::size_t nearest_segment(const Vec2& p_B, double* distance = nullptr) const;
+  /// A remembered answer of nearest_segment (see the overload below).
+  struct NearestMemo {
+    Vec2 p{0, 0};              ///< the point last searched
+    long cell = -2;            ///< its grid cell (-1: outside the grid)
+    double radius = -1;        ///< the answer holds within this distance of p, in the cell
+    std::uint64_t hull = 0;    ///< the hull's uid (0: empty memo)
+    std::uint32_t j = 0;       ///< the answer at p
+  };
+  /// nearest_segment(p_B), the same answer, through a memo of an earlier
+  /// query (cheap when p_B is near the remembered point: a point that moves
+  /// a little between evaluations).  In one grid cell the answer is the
+  /// argmin over the cell's candidates, whose distances change by at most
+  /// |p_B - p| when the point moves (1-Lipschitz): with the gap g between the
+  /// nearest and the second nearest candidate at p, the answer stays within
+  /// g / 2 (less an allowance for rounding).  Otherwise searched, and the
+  /// memo remembers p_B.
+  std::size_t nearest_segment(const Vec2& p_B, NearestMemo& memo) const;
   /// Nearest point on the boundary.
   Vec2 closest_boundary_point(const Vec2& p_B) const;
   /// True when p_B is surely outside the hull and farther than `m` (m) from
@@ -124,6 +141,7 @@ class Hull {
   void build_grid();
   Box2 bounds_;
   double area_ = 0, radius_ = 0;
+  std::uint64_t uid_ = 0;   // made by make(): one per hull geometry (a copy keeps it)
 };
 
 }  // namespace levelice

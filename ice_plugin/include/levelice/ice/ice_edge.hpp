@@ -97,6 +97,10 @@ class IceEdge {
   const std::vector<NodeId>& edit_log() const { return edits_; }
   std::uint64_t edit_count() const { return edit_count_; }
   std::uint64_t edit_log_start() const { return edit_count_ - edits_.size(); }
+  /// Names this edge's history: a new one for every edge made or copied (a
+  /// move carries it).  With edit_count() it names the edge's state, for
+  /// memos of answers that depend on the whole edge.
+  std::uint64_t uid() const { return uid_; }
   void clear_edit_log() { edits_.clear(); }
 
   // -- editing (used by the break/clear commit) --------------------------
@@ -145,6 +149,8 @@ class IceEdge {
   std::unique_ptr<Index> index_;
   std::vector<NodeId> edits_;
   std::uint64_t edit_count_ = 0;
+  std::uint64_t uid_ = new_uid();
+  static std::uint64_t new_uid();
 };
 
 }  // namespace levelice

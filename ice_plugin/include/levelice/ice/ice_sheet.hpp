@@ -82,6 +82,7 @@ class IceSheet {
   IceModel model_;
   IceEdge edge_;
   mutable ContactCache cache_;
+  mutable LoadsMemo memo_;   // nearest-segment memos of evaluate (a speed-up only)
   mutable IceProfile profile_;
   bool timing_ = true;
   std::vector<BreakEvent> breaks_;

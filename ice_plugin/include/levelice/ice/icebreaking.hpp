@@ -191,6 +191,31 @@ struct IceModel {
                        std::uint64_t seed = 0);
 };
 
+/// Nearest-segment memos kept from one evaluation to the next (a speed-up
+/// only: the loads are the same with or without, Hull::NearestMemo): one per
+/// ice node id, and two per zone for the waterline crossings.
+/// And per zone, the walks of the opening angle's chords (chord_ends): for
+/// the edge's state (uid, edit count) and centre node, the node each walk
+/// ended at, the largest squared distance of the nodes it passed and the
+/// squared distance of the end node.  A walk at another radius r ends at
+/// the same node when every node passed is nearer than r and the end node
+/// (if the walk stopped there by distance) is not.
+struct LoadsMemo {
+  std::vector<Hull::NearestMemo> nodes, ends;
+  struct Walk {
+    IceEdge::NodeId end = IceEdge::kNone;
+    double passed = 0, at = 0;   // squared distances, m^2
+    bool by_radius = false;
+  };
+  struct Chords {
+    std::uint64_t edge = 0, edits = 0;   // IceEdge::uid(), edit_count() (edge 0: empty)
+    IceEdge::NodeId centre = IceEdge::kNone;
+    std::size_t max_nodes = 0;
+    Walk walk[2];                        // backwards, forwards
+  };
+  std::vector<Chords> chords;
+};
+
 /// MODEL.md §4.2-4.10 for every zone.  `nu` is the ship's velocity in B;
 /// `ice_velocity_E` the ice drift (m/s, E; zero for still ice).
 IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge& edge,
@@ -200,6 +225,10 @@ IceLoads evaluate_icebreaking(const IceModel& model, const Hull& hull, const Ice
 void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge& edge,
                           const ContactSet& contacts, const Pose2& pose, const Twist2& nu,
                           const Vec2& ice_velocity_E, IceLoads& out);
+/// Same, through `memo` (may be null).
+void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge& edge,
+                          const ContactSet& contacts, const Pose2& pose, const Twist2& nu,
+                          const Vec2& ice_velocity_E, IceLoads& out, LoadsMemo* memo);
 
 /// Eq. 3-4 as printed: contact area of a triangular penetration of depth Lc
 /// over a hull segment of length Lh with slope phi, ice thickness h.
