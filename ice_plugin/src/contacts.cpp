@@ -113,6 +113,7 @@ void ContactCache::grow(std::size_t pool) {
   gen_.resize(pool, 0);
   visit_.resize(pool, 0);
   in_stamp_.resize(pool, 0);
+  contains_.resize(pool);
 }
 
 std::uint32_t ContactCache::next_visit() {
@@ -241,7 +242,9 @@ void find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose, Con
   long tested = 0;
   auto test = [&](IceEdge::NodeId id) {
     ++tested;
-    if (hull.contains(fr.to_body(edge.position(id)))) inside.push_back(id);
+    const Vec2 p = fr.to_body(edge.position(id));
+    if (id < cache.contains_.size() ? hull.contains(p, cache.contains_[id]) : hull.contains(p))
+      inside.push_back(id);
   };
   // outside (or on the waterline) at the rebuild: tested if they can have
   // come in; inside deeper than the pose can have moved: inside still

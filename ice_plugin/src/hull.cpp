@@ -330,6 +330,25 @@ bool Hull::contains(const Vec2& p) const {
   return min_d2 > kBoundaryTol * kBoundaryTol;
 }
 
+bool Hull::contains(const Vec2& p, ContainsMemo& m) const {
+  if (m.hull == uid_ && (p - m.p).norm() < m.radius) return m.inside;
+  // contains()'s quick answers first (not remembered)
+  if (p.x() <= bounds_.lo.x() || p.x() >= bounds_.hi.x() || p.y() <= bounds_.lo.y() ||
+      p.y() >= bounds_.hi.y())
+    return false;
+  const long c = grid_.cell(p);
+  if (c >= 0 && grid_.side[static_cast<std::size_t>(c)] != 0) return grid_.side[static_cast<std::size_t>(c)] == 1;
+  const bool in = contains(p);
+  double d = 0;
+  nearest_segment(p, &d);   // the distance to the waterline
+  const double slack = 1e-9 * (1.0 + radius_ + std::abs(p.x()) + std::abs(p.y()));
+  m.p = p;
+  m.radius = d - kBoundaryTol - slack;
+  m.hull = uid_;
+  m.inside = in;
+  return in;
+}
+
 bool Hull::contains_scan(const Vec2& p) const {
   if (p.x() <= bounds_.lo.x() || p.x() >= bounds_.hi.x() || p.y() <= bounds_.lo.y() ||
       p.y() >= bounds_.hi.y())

@@ -75,10 +75,7 @@ struct ZoneAccumulator {
   std::vector<SegmentAccumulator> extra;
   void clear() { n = 0; extra.clear(); }
   SegmentAccumulator& at(std::size_t j) {
-    // newest first: a path walks along the waterline, so the segment is
-    // nearly always the last one touched (the segments are distinct, so the
-    // order of the search does not change which entry is found)
-    for (std::size_t i = n; i-- > 0;)
+    for (std::size_t i = 0; i < n; ++i)
       if (fixed[i].segment == j) return fixed[i];
     for (auto& a : extra)
       if (a.segment == j) return a;

@@ -77,7 +77,7 @@ bool same_loads(const IceLoads& a, const IceLoads& b) {
 
 }  // namespace
 
-TEST_CASE("nearest_segment through a memo gives the scan's answer along wandering points",
+TEST_CASE("nearest_segment and contains through memos give the scans' answers along wandering points",
           "[hull][fast]") {
   for (const Hull& h : {test::tor_viking_like_hull(), concave_hull(), test::wedge_hull(deg(30))}) {
     std::mt19937_64 rng(11);
@@ -88,6 +88,7 @@ TEST_CASE("nearest_segment through a memo gives the scan's answer along wanderin
     long mismatches = 0;
     for (int walk = 0; walk < 400; ++walk) {
       Hull::NearestMemo memo;
+      Hull::ContainsMemo inside_memo;
       Vec2 p(ux(rng), uy(rng));
       if (walk % 4 == 0) p = h.node(static_cast<std::size_t>(walk) % h.size());   // from a node
       for (int i = 0; i < 100; ++i) {
@@ -95,6 +96,7 @@ TEST_CASE("nearest_segment through a memo gives the scan's answer along wanderin
         const double len = std::pow(10.0, -scale(rng));
         if (i % 7 != 3) p += len * Vec2(unit(rng), unit(rng));
         if (h.nearest_segment(p, memo) != h.nearest_scan(p)) ++mismatches;
+        if (h.contains(p, inside_memo) != h.contains_scan(p)) ++mismatches;
       }
     }
     CHECK(mismatches == 0);

@@ -61,6 +61,20 @@ class Hull {
   /// Strictly inside.  A point within 1e-9 m of the boundary is outside: it
   /// touches the hull but does not penetrate it (zero depth, zero area).
   bool contains(const Vec2& p_B) const;
+  /// A remembered answer of contains (see the overload below).
+  struct ContainsMemo {
+    Vec2 p{0, 0};              ///< the point last tested near the waterline
+    double radius = -1;        ///< the answer holds within this distance of p
+    std::uint64_t hull = 0;    ///< the hull's uid (0: empty memo)
+    bool inside = false;       ///< the answer at p
+  };
+  /// contains(p_B), the same answer, through a memo of an earlier test near
+  /// the waterline (where contains() is dear): a point farther than D from
+  /// the waterline keeps its side, and its distance stays above 1e-9 m,
+  /// while it moves by less than D - 1e-9 m (less an allowance for
+  /// rounding).  Tests away from the waterline (the grid answers them at
+  /// once) are not remembered.
+  bool contains(const Vec2& p_B, ContainsMemo& memo) const;
   /// Index of the segment nearest to p_B and the distance to it (m).
   std::size_t nearest_segment(const Vec2& p_B, double* distance = nullptr) const;
   /// A remembered answer of nearest_segment (see the overload below).

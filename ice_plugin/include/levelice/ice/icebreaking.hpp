@@ -114,6 +114,7 @@ class ContactCache {
   std::vector<std::uint32_t> visit_;   // per node id: last pass that looked at it
   std::uint32_t visit_stamp_ = 0;
   std::vector<std::uint32_t> in_stamp_;  // per node id: == in_count_ when inside now
+  std::vector<Hull::ContainsMemo> contains_;   // per node id: its last test (a speed-up only)
   std::uint32_t in_count_ = 0;
   std::uint64_t seen_ = 0;             // edits read from the edge's log
   std::size_t stale_ = 0;              // stale entries in the lists
