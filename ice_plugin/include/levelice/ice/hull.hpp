@@ -61,8 +61,39 @@ class Hull {
   /// Strictly inside.  A point within 1e-9 m of the boundary is outside: it
   /// touches the hull but does not penetrate it (zero depth, zero area).
   bool contains(const Vec2& p_B) const;
+  /// A remembered answer of contains (see the overload below).
+  struct ContainsMemo {
+    Vec2 p{0, 0};              ///< the point last tested near the waterline
+    double radius = -1;        ///< the answer holds within this distance of p
+    std::uint64_t hull = 0;    ///< the hull's uid (0: empty memo)
+    bool inside = false;       ///< the answer at p
+  };
+  /// contains(p_B), the same answer, through a memo of an earlier test near
+  /// the waterline (where contains() is dear): a point farther than D from
+  /// the waterline keeps its side, and its distance stays above 1e-9 m,
+  /// while it moves by less than D - 1e-9 m (less an allowance for
+  /// rounding).  Tests away from the waterline (the grid answers them at
+  /// once) are not remembered.
+  bool contains(const Vec2& p_B, ContainsMemo& memo) const;
   /// Index of the segment nearest to p_B and the distance to it (m).
   std::size_t nearest_segment(const Vec2& p_B, double* distance = nullptr) const;
+  /// A remembered answer of nearest_segment (see the overload below).
+  struct NearestMemo {
+    Vec2 p{0, 0};              ///< the point last searched
+    long cell = -2;            ///< its grid cell (-1: outside the grid)
+    double radius = -1;        ///< the answer holds within this distance of p, in the cell
+    std::uint64_t hull = 0;    ///< the hull's uid (0: empty memo)
+    std::uint32_t j = 0;       ///< the answer at p
+  };
+  /// nearest_segment(p_B), the same answer, through a memo of an earlier
+  /// query (cheap when p_B is near the remembered point: a point that moves
+  /// a little between evaluations).  In one grid cell the answer is the
+  /// argmin over the cell's candidates, whose distances change by at most
+  /// |p_B - p| when the point moves (1-Lipschitz): with the gap g between the
+  /// nearest and the second nearest candidate at p, the answer stays within
+  /// g / 2 (less an allowance for rounding).  Otherwise searched, and the
+  /// memo remembers p_B.
+  std::size_t nearest_segment(const Vec2& p_B, NearestMemo& memo) const;
   /// Nearest point on the boundary.
   Vec2 closest_boundary_point(const Vec2& p_B) const;
   /// True when p_B is surely outside the hull and farther than `m` (m) from
@@ -114,12 +145,17 @@ class Hull {
     std::vector<std::uint8_t> side;     // per cell: 0 near the waterline, 1 surely inside, 2 surely outside
     std::vector<std::uint32_t> tstart, tlist;  // per cell: the segments touching it
     std::vector<float> dlo;             // per cell: a lower bound of the distance to the waterline
-    long cell(const Vec2& p) const;     // -1 outside the grid
+    long cell(const Vec2& p) const {    // -1 outside the grid
+      const double fx = (p.x() - x0) / h, fy = (p.y() - y0) / h;
+      if (!(fx >= 0 && fy >= 0 && fx < static_cast<double>(nx) && fy < static_cast<double>(ny))) return -1;
+      return static_cast<long>(fy) * nx + static_cast<long>(fx);
+    }
   };
   Grid grid_;
   void build_grid();
   Box2 bounds_;
   double area_ = 0, radius_ = 0;
+  std::uint64_t uid_ = 0;   // made by make(): one per hull geometry (a copy keeps it)
 };
 
 }  // namespace levelice
