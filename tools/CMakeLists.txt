@@ -28,3 +28,8 @@ target_link_libraries(levelice PRIVATE levelice_cli levelice_warnings)
 # The benchmark (issue 8): build/bin/levelice-bench; never part of ctest.
 add_executable(levelice-bench bench/levelice_bench.cpp)
 target_link_libraries(levelice-bench PRIVATE levelice_scenes levelice_engine CLI11::CLI11 levelice_warnings)
+
+# The renderer's CPU per frame without simulation or encoder (issue 21):
+# build/bin/render-frame-bench SCENE CAMERA [T] [N]; never part of ctest.
+add_executable(render-frame-bench bench/render_frame_bench.cpp)
+target_link_libraries(render-frame-bench PRIVATE levelice_scenes levelice_engine levelice_render levelice_warnings)

@@ -78,6 +78,7 @@ Renderer::Renderer(const ShipModel& ship, RenderOptions opt) : opt_(std::move(op
   I.ice = link(kLitVertex, kIceFragment);
   I.flat = link(kLitVertex, kFlatFragment);
   I.overlay = link(kOverlayVertex, kOverlayFragment);
+  I.overlay_solid = link(kOverlayVertex, kOverlaySolidFragment);
 
   // the ship: static, in the body frame
   const Mesh mesh = make_ship_mesh(ship, opt_.look);
@@ -138,6 +139,9 @@ Renderer::~Renderer() {
     if (I.font_tex) glDeleteTextures(1, &I.font_tex);
     for (GLuint p : {I.solid, I.ice, I.flat}) glDeleteProgram(p);
     glDeleteProgram(I.overlay);
+    glDeleteProgram(I.overlay_solid);
+    if (I.occ_rb) glDeleteRenderbuffers(1, &I.occ_rb);
+    if (I.occ_fbo) glDeleteFramebuffers(1, &I.occ_fbo);
     glDeleteRenderbuffers(1, &I.colour_rb);
     glDeleteRenderbuffers(1, &I.depth_rb);
     glDeleteFramebuffers(1, &I.fbo);
@@ -189,14 +193,29 @@ FrameView frame_view(const RenderScene& s, int w, int h) {
 /// The dynamic geometry, in this order: the ice walls near the focus, the
 /// visible pieces, the extra solids | the channel's stencil fan | the intact
 /// ice's top quad.
-DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d) {
+/// `occ` (may be null): pieces and runs of wall hidden behind the ship are left out.
+DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d, const OcclusionMap* occ) {
   const Camera& cam = s.camera;
   const Vec2 o = s.origin_E;
   d.clear();
+  const BodyFrame body{s.ship.x, s.ship.y, std::cos(s.ship.psi), std::sin(s.ship.psi)};
   const float top = float(s.ice_top_z), bottom = float(s.ice_bottom_z);
   if (s.has_ice) {
     const double r2 = s.view_radius * s.view_radius;
+    constexpr std::size_t kRun = 8;   // walls are tested for occlusion in runs of this many segments
+    bool run_hidden = false;
     for (std::size_t i = 0; !cam.orthographic && i + 1 < s.edge.size(); ++i) {   // from straight above walls have no area
+      if (occ && i % kRun == 0) {
+        Eigen::Vector3f lo = body(s.edge[i].x(), s.edge[i].y(), bottom), hi = lo;
+        for (std::size_t k = i; k <= std::min(i + kRun, s.edge.size() - 1); ++k)
+          for (const float z : {bottom, top}) {
+            const Eigen::Vector3f q = body(s.edge[k].x(), s.edge[k].y(), z);
+            lo = lo.cwiseMin(q);
+            hi = hi.cwiseMax(q);
+          }
+        run_hidden = occ->hides(lo, hi);
+      }
+      if (run_hidden) continue;
       const Vec2& a = s.edge[i];
       const Vec2& b = s.edge[i + 1];
       if ((a - s.focus_E).squaredNorm() > r2 && (b - s.focus_E).squaredNorm() > r2) continue;
@@ -222,6 +241,14 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
       // no sides either
       const bool flat = !p.in_contact && p.tilt.w() > 0.99995;
       std::size_t count = shape.mesh.vertices.size();
+      if (occ) {
+        // the sphere about the centre that holds the piece (and its rim, 1.2 cm up)
+        float r2max = 0.0f;
+        for (const Vertex& v : shape.mesh.vertices) r2max = std::max(r2max, v.p[0] * v.p[0] + v.p[1] * v.p[1] + v.p[2] * v.p[2]);
+        const float r = std::sqrt(r2max) + 0.02f;
+        const Eigen::Vector3f c = body(p.centre_E.x(), p.centre_E.y(), p.z);
+        if (occ->hides(c - Eigen::Vector3f::Constant(r), c + Eigen::Vector3f::Constant(r))) continue;
+      }
       if (flat) {
         const bool top_only = cam.orthographic || (p.centre_E - eye_xy).squaredNorm() > 150.0 * 150.0;
         count = top_only ? shape.top_vertices : shape.mesh.vertices.size() - shape.bottom_vertices;
@@ -594,6 +621,8 @@ void Renderer::Impl::draw_overlay(const RenderScene& s, int w, int h) {
   glDisable(GL_DEPTH_TEST);
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glUseProgram(I.overlay_solid);
+  glUniform2f(I.uloc(I.overlay_solid, "u_size"), float(w), float(h));
   glUseProgram(I.overlay);
   glUniform2f(I.uloc(I.overlay, "u_size"), float(w), float(h));
   glUniform1i(I.uloc(I.overlay, "u_font"), 0);
@@ -602,7 +631,20 @@ void Renderer::Impl::draw_overlay(const RenderScene& s, int w, int h) {
   glBindVertexArray(I.ov_vao);
   glBindBuffer(GL_ARRAY_BUFFER, I.ov_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(I.ov.size() * sizeof(OverlayVertex)), I.ov.data(), GL_STREAM_DRAW);
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(I.ov.size()));
+  // in the order built (blending), in runs of glyphs (u >= 0) and of plain quads
+  const std::size_t n = I.ov.size();
+  GLuint current = 0;
+  for (std::size_t first = 0; first < n;) {
+    const bool glyph = I.ov[first].u >= 0;
+    std::size_t end = first;
+    while (end < n && (I.ov[end].u >= 0) == glyph) end += 3;   // whole triangles
+    end = std::min(end, n);
+    const GLuint prog = glyph ? I.overlay : I.overlay_solid;
+    if (prog != current) glUseProgram(prog);
+    current = prog;
+    glDrawArrays(GL_TRIANGLES, static_cast<GLint>(first), static_cast<GLsizei>(end - first));
+    first = end;
+  }
 }
 
 /// Resolves the multisampled frame and reads it into `image`.
@@ -623,11 +665,13 @@ void Renderer::Impl::read_back(const RenderOptions& opt, Image& image) {
     throw std::runtime_error("render: OpenGL error " + std::to_string(e) + " while drawing");
 }
 
-void Renderer::Impl::draw_view(const RenderScene& s, int x0, int y0, int w, int h, const Eigen::Vector3f& sky) {
+void Renderer::Impl::draw_view(const RenderScene& s, int view_index, int x0, int y0, int w, int h,
+                               const Eigen::Vector3f& sky) {
   FrameView v = frame_view(s, w, h);                                  // camera
   v.x0 = x0;
   v.y0 = y0;
-  const DynamicParts parts = build_dynamic_geometry(s, dyn);          // walls, pieces | channel | ice top | marks
+  const OcclusionMap* occ = cull_hidden ? occlusion_map(s, view_index, w, h) : nullptr;   // a camera fixed to the ship
+  const DynamicParts parts = build_dynamic_geometry(s, dyn, occ);     // walls, pieces | channel | ice top | marks
   triangles += static_cast<std::size_t>(ship_vertices + parts.solid_count) / 3;
   glViewport(x0, y0, w, h);
   clear_background(v, sky);                                           // water and sky
@@ -637,21 +681,23 @@ void Renderer::Impl::draw_view(const RenderScene& s, int x0, int y0, int w, int 
 const Image& Renderer::draw(const RenderScene& s) {
   Impl& I = *impl_;
   I.make_current();
+  I.cull_hidden = opt_.cull_hidden;
   glBindFramebuffer(GL_FRAMEBUFFER, I.fbo);
   const Eigen::Vector3f sky(0.74f, 0.81f, 0.88f);
   I.triangles = 0;
   if (s.panels.empty()) {
-    I.draw_view(s, 0, 0, opt_.width, opt_.height, sky);
+    I.draw_view(s, 0, 0, 0, opt_.width, opt_.height, sky);
   } else {
     // split layout: the panels' viewports (rows from the top: the
     // projection's y flip makes framebuffer rows image rows), the rest dark
     glDisable(GL_SCISSOR_TEST);
     glClearColor(0.03f, 0.07f, 0.11f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
-    for (const RenderScene& p : s.panels) {
+    for (std::size_t i = 0; i < s.panels.size(); ++i) {
+      const RenderScene& p = s.panels[i];
       const PixelRect r = p.viewport;
       if (r.w <= 0 || r.h <= 0) continue;
-      I.draw_view(p, r.x, r.y, r.w, r.h, sky);
+      I.draw_view(p, 1 + static_cast<int>(i), r.x, r.y, r.w, r.h, sky);
     }
   }
   glDisable(GL_SCISSOR_TEST);

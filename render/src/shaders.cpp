@@ -100,15 +100,20 @@ void main() {
 }
 )";
 
+// the overlay's glyphs; its panels, bars and lines (no texture: llvmpipe
+// would sample the font on both sides of a branch, over the whole panels)
 const char* const kOverlayFragment = R"(#version 450 core
 in vec2 v_uv;
 in vec4 v_col;
 uniform sampler2D u_font;
 out vec4 o_col;
-void main() {
-  if (v_uv.x < 0.0) o_col = v_col;
-  else o_col = vec4(v_col.rgb, v_col.a * texture(u_font, v_uv).r);
-}
+void main() { o_col = vec4(v_col.rgb, v_col.a * texture(u_font, v_uv).r); }
+)";
+
+const char* const kOverlaySolidFragment = R"(#version 450 core
+in vec4 v_col;
+out vec4 o_col;
+void main() { o_col = v_col; }
 )";
 
 }  // namespace levelice::render::detail

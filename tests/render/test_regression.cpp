@@ -257,6 +257,48 @@ TEST_CASE("regression render: 35 s into the turn from the top and track cameras,
                     {kFlippedHeading, kNoFloes});
 }
 
+// Occlusion culling (RenderOptions::cull_hidden) only leaves out what the
+// ship hides: the same pixels, multisampled, from the cameras fixed to the
+// ship, in the transit (floes behind the hull) and in the turn.
+TEST_CASE("leaving out what the ship hides does not change the picture", "[render][regression][cull]") {
+  struct Case {
+    Scenario sc;
+    double t;
+  };
+  const std::vector<Case> cases = {{scenario("transit.toml", {}, 64.1), 64.0},
+                                   {scenario("turning.toml", {"controls.rudder_step_time=40"}, 75.1), 75.0}};
+  const std::vector<CameraKind> cameras = {CameraKind::bow, CameraKind::bow_top, CameraKind::split};
+  for (const Case& c : cases) {
+    FrameSchedule fs;
+    fs.from = c.t;
+    fs.to = c.t + 0.1;   // 3 frames: the map of what the ship hides is made at the second
+    fs.fps = 30;
+    fs.dt = c.sc.stepper.dt;
+    std::vector<CaptureSink> sinks(2 * cameras.size());
+    std::vector<std::unique_ptr<FrameRecorder>> recorders;
+    for (std::size_t i = 0; i < sinks.size(); ++i) {
+      RenderOptions ro;
+      ro.width = 640;
+      ro.height = 360;
+      ro.samples = 4;
+      ro.cull_hidden = i % 2 == 1;
+      recorders.push_back(std::make_unique<FrameRecorder>(c.sc, cameras[i / 2], ro, fs, sinks[i]));
+    }
+    REQUIRE(run_with(c.sc, [&](const ShipSimulation& sim) {
+              for (auto& r : recorders) r->on_step(sim);
+            }).complete());
+    for (std::size_t k = 0; k < cameras.size(); ++k) {
+      const CaptureSink &all = sinks[2 * k], &culled = sinks[2 * k + 1];
+      INFO(c.sc.name << ", camera " << camera_name(cameras[k]));
+      REQUIRE(all.images.size() == 3);
+      REQUIRE(culled.images.size() == 3);
+      for (std::size_t f = 0; f < 3; ++f) CHECK(all.images[f].rgba == culled.images[f].rgba);
+      // it did leave something out
+      CHECK(recorders[2 * k + 1]->renderer().last_triangles() < recorders[2 * k]->renderer().last_triangles());
+    }
+  }
+}
+
 TEST_CASE("a frame at time t is the same whatever the frame rate and the first frame", "[render][frames]") {
   const Scenario sc = scenario("transit.toml", {}, 3.0);
   // 10 fps from 0 s: frame 30 is at 3.0 s; 30 fps from 2.9 s: frame 3

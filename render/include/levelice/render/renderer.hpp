@@ -31,6 +31,9 @@ struct RenderOptions {
   bool overlay = true;
   std::string font_path;            ///< empty: default_font_path()
   ShipLook look;                    ///< proportions of the lofted ship (deck heights, superstructure)
+  /// Leave out pieces and walls wholly hidden behind the ship when the camera
+  /// is fixed to it (bow, bow-top): the same picture, drawn faster (tested).
+  bool cull_hidden = true;
 };
 
 class Renderer {
