@@ -199,6 +199,19 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
   const Vec2 o = s.origin_E;
   d.clear();
   const BodyFrame body{s.ship.x, s.ship.y, std::cos(s.ship.psi), std::sin(s.ship.psi)};
+  // a triangle (counter-clockwise from outside, as the meshes are) seen from
+  // behind, by more than 0.06 deg from edge-on: back-face culling drops it
+  const V3f eye_rel(float(cam.eye.x() - o.x()), float(cam.eye.y() - o.y()), float(cam.eye.z()));
+  const V3f look_dir = V3f(float(cam.target.x() - cam.eye.x()), float(cam.target.y() - cam.eye.y()),
+                           float(cam.target.z() - cam.eye.z())).normalized();
+  const auto back_facing = [&](const Vertex& a, const Vertex& b, const Vertex& c) {
+    const V3f pa(a.p[0], a.p[1], a.p[2]), pb(b.p[0], b.p[1], b.p[2]), pc(c.p[0], c.p[1], c.p[2]);
+    const V3f n = (pb - pa).cross(pc - pa);
+    const float nn = n.norm();
+    if (!(nn > 0.0f)) return false;
+    const V3f to_eye = cam.orthographic ? V3f(-look_dir) : V3f((eye_rel - pa).normalized());
+    return n.dot(to_eye) < -1e-3f * nn;
+  };
   const float top = float(s.ice_top_z), bottom = float(s.ice_bottom_z);
   if (s.has_ice) {
     const double r2 = s.view_radius * s.view_radius;
@@ -255,10 +268,13 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
       }
       const Eigen::Matrix3f R = p.rotation().cast<float>();
       const V3f t(float(p.centre_E.x() - o.x()), float(p.centre_E.y() - o.y()), float(p.z));
+      const std::size_t piece_first = d.size();
       const auto emit = [&](const Vertex& v) {
         const V3f q = R * V3f(v.p[0], v.p[1], v.p[2]) + t;
         const V3f n = R * V3f(v.n[0], v.n[1], v.n[2]);
         d.push_back(Vertex{{q.x(), q.y(), q.z()}, {n.x(), n.y(), n.z()}, {v.c[0], v.c[1], v.c[2], v.c[3]}});
+        if ((d.size() - piece_first) % 3 == 0 && back_facing(d[d.size() - 3], d[d.size() - 2], d[d.size() - 1]))
+          d.resize(d.size() - 3);   // GL would cull it (the margin leaves the nearly edge-on to GL)
       };
       // layout: top, sides, bottom (PieceShape).  The top twice: in the
       // outline colour at full size, then tinted, drawn in a little from the
@@ -310,6 +326,11 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
     const std::vector<Vec2>& ch = s.channel;
     auto rel2 = [&](const Vec2& p) { return Vec2(p - o); };
     auto tri = [&](const Vec2& a, const Vec2& b, const Vec2& c) {
+      if (occ) {
+        // hidden behind the ship, so is the ice top there: its parity does not matter
+        const Eigen::Vector3f qa = body(a.x(), a.y(), top), qb = body(b.x(), b.y(), top), qc = body(c.x(), c.y(), top);
+        if (occ->hides(qa.cwiseMin(qb).cwiseMin(qc), qa.cwiseMax(qb).cwiseMax(qc))) return;
+      }
       const Vec2 ra = rel2(a), rb = rel2(b), rc = rel2(c);
       d.push_back(vtx(float(ra.x()), float(ra.y()), top, 0, 0, 1, kIceTop));
       d.push_back(vtx(float(rb.x()), float(rb.y()), top, 0, 0, 1, kIceTop));
@@ -501,6 +522,39 @@ void clear_background(const FrameView& v, const Eigen::Vector3f& sky) {
   glScissor(v.x0, v.y0, w, h);
 }
 
+/// The split layout's background: the frame's cells (cut at the panels'
+/// edges) that no panel covers are cleared dark; the panels clear their own
+/// (a full-frame clear under them would write every sample twice).
+void clear_outside(const std::vector<RenderScene>& panels, int w, int h) {
+  std::vector<int> xs = {0, w}, ys = {0, h};
+  for (const RenderScene& p : panels) {
+    const PixelRect r = p.viewport;
+    if (r.w <= 0 || r.h <= 0) continue;
+    xs.insert(xs.end(), {std::clamp(r.x, 0, w), std::clamp(r.x + r.w, 0, w)});
+    ys.insert(ys.end(), {std::clamp(r.y, 0, h), std::clamp(r.y + r.h, 0, h)});
+  }
+  std::sort(xs.begin(), xs.end());
+  xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+  std::sort(ys.begin(), ys.end());
+  ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
+  glEnable(GL_SCISSOR_TEST);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glClearColor(0.03f, 0.07f, 0.11f, 1.0f);
+  for (std::size_t j = 0; j + 1 < ys.size(); ++j)
+    for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
+      bool covered = false;
+      for (const RenderScene& p : panels) {
+        const PixelRect r = p.viewport;
+        if (r.w > 0 && r.h > 0 && xs[i] >= r.x && xs[i + 1] <= r.x + r.w && ys[j] >= r.y && ys[j + 1] <= r.y + r.h) covered = true;
+      }
+      if (covered) continue;
+      // rows from the top in the image are framebuffer rows (the projections flip y)
+      glScissor(xs[i], ys[j], xs[i + 1] - xs[i], ys[j + 1] - ys[j]);
+      glClear(GL_COLOR_BUFFER_BIT);
+    }
+  glDisable(GL_SCISSOR_TEST);
+}
+
 /// The 3-D scene: the ship, the walls and pieces, the channel into the
 /// stencil, the intact ice's top outside it.
 }  // namespace
@@ -690,9 +744,7 @@ const Image& Renderer::draw(const RenderScene& s) {
   } else {
     // split layout: the panels' viewports (rows from the top: the
     // projection's y flip makes framebuffer rows image rows), the rest dark
-    glDisable(GL_SCISSOR_TEST);
-    glClearColor(0.03f, 0.07f, 0.11f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
+    clear_outside(s.panels, opt_.width, opt_.height);
     for (std::size_t i = 0; i < s.panels.size(); ++i) {
       const RenderScene& p = s.panels[i];
       const PixelRect r = p.viewport;
