@@ -247,6 +247,8 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
     const auto& pieces = s.debris->pieces();
     const auto& shapes = s.debris->shapes();
     const Vec2 eye_xy(cam.eye.x(), cam.eye.y());
+    const double view_h = s.viewport.h > 0 ? double(s.viewport.h) : 720.0;
+    const double px_per_rad = view_h / (2.0 * std::tan(0.5 * cam.fov_y));
     for (std::uint32_t idx : s.visible_pieces) {
       const Piece& p = pieces[idx];
       const PieceShape& shape = shapes[p.shape];
@@ -286,6 +288,26 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
                       static_cast<std::uint8_t>(kFloeTop[1] + fl * (kFlash[1] - kFloeTop[1])),
                       static_cast<std::uint8_t>(kFloeTop[2] + fl * (kFlash[2] - kFloeTop[2])), 255};
       const float inset = float(std::max(0.55, 1.0 - (cam.orthographic ? 0.35 : 0.22) / std::max(shape.radius, 0.3)));
+      // a rim under a pixel wide (far off): one top in the mean of the rim
+      // and the tint over the top's area, which is what the pixel shows of
+      // the two (half the triangles of the far floes, which llvmpipe's
+      // multisampled rasterizer pays for whatever their size)
+      // (perspective views only: from above the floes are all about as far,
+      // and the rims of a small frame's top view, about a pixel, show)
+      const double rim_m = (1.0 - inset) * shape.radius;
+      if (!cam.orthographic && rim_m * px_per_rad < std::max(1e-3, double((t - eye_rel).norm()))) {
+        const float a = inset * inset;   // the tint's share of the top
+        const Rgba mean{static_cast<std::uint8_t>(std::lround(kFloeRim[0] + a * (tint[0] - kFloeRim[0]))),
+                        static_cast<std::uint8_t>(std::lround(kFloeRim[1] + a * (tint[1] - kFloeRim[1]))),
+                        static_cast<std::uint8_t>(std::lround(kFloeRim[2] + a * (tint[2] - kFloeRim[2]))), 255};
+        for (std::size_t k = 0; k < shape.top_vertices; ++k) {
+          Vertex v = shape.mesh.vertices[k];
+          std::copy(mean.begin(), mean.end(), v.c);
+          emit(v);
+        }
+        for (std::size_t k = shape.top_vertices; k < count; ++k) emit(shape.mesh.vertices[k]);
+        continue;
+      }
       for (std::size_t k = 0; k < shape.top_vertices; ++k) {
         Vertex v = shape.mesh.vertices[k];
         std::copy(kFloeRim.begin(), kFloeRim.end(), v.c);

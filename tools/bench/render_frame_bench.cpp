@@ -4,7 +4,8 @@
 // process's CPU time (all threads: llvmpipe's rasterizer threads too) per
 // draw.  On a shared machine CPU time is steadier than wall time.
 //   usage: render-frame-bench SCENE CAMERA [T=60] [N=100] [WxH=1280x720] [MSAA=4] [CULL=1]
-//   RENDER_FRAME_BENCH_PNG=file.png also writes the frame.
+//   RENDER_FRAME_BENCH_PNG=file.png also writes the (last) frame; RFB_PIECES=A,B keeps only
+//   the pieces A to B m from the eye (what the pieces at some distance cost).
 #include "levelice/engine/run.hpp"
 #include "levelice/render/image.hpp"
 #include "levelice/render/renderer.hpp"
@@ -12,6 +13,12 @@
 #include "levelice/scenes/loader.hpp"
 
 #include <sys/resource.h>
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>   // instruction counts of the draws only:
+#else                             //   LP_NUM_THREADS=0 valgrind --tool=callgrind --instr-atstart=no ...
+#define CALLGRIND_START_INSTRUMENTATION
+#define CALLGRIND_STOP_INSTRUMENTATION
+#endif
 
 #include <algorithm>
 #include <chrono>
@@ -67,9 +74,25 @@ int main(int argc, char** argv) try {
   feed.camera = camera;
   feed.aspect = double(w) / h;
   run(sc, RunSettings{}, &feed);
-  renderer.draw(feed.scene);   // warm up (shader variants)
+  if (const char* lim = std::getenv("RFB_PIECES")) {   // experiment: only the pieces between A and B m from the eye
+    double a = 0, b = 1e9;
+    std::sscanf(lim, "%lf,%lf", &a, &b);
+    auto filter = [&](RenderScene& v) {
+      std::vector<std::uint32_t> keep;
+      for (std::uint32_t i : v.visible_pieces) {
+        const double d = (v.debris->pieces()[i].centre_E - Vec2(v.camera.eye.x(), v.camera.eye.y())).norm();
+        if (d >= a && d < b) keep.push_back(i);
+      }
+      v.visible_pieces = keep;
+    };
+    filter(feed.scene);
+    for (RenderScene& v : feed.scene.panels) filter(v);
+  }
+  renderer.draw(feed.scene);   // warm up (shader variants; a camera fixed to the ship makes its occlusion map at the second)
+  renderer.draw(feed.scene);
   // batches of 10 draws: the least CPU per draw of a batch (other work on
   // the machine only ever adds to it) and the mean
+  CALLGRIND_START_INSTRUMENTATION;
   unsigned long sum = 0;
   double best = 1e300, total = 0, wall = 0;
   int done = 0;
@@ -84,6 +107,7 @@ int main(int argc, char** argv) try {
     total += cpu;
     done += k;
   }
+  CALLGRIND_STOP_INSTRUMENTATION;
   // RENDER_FRAME_BENCH_PNG=path: the (last) frame, for comparing pictures before and after a change
   if (const char* png = std::getenv("RENDER_FRAME_BENCH_PNG")) write_png(png, renderer.draw(feed.scene));
   std::printf("render-frame-bench: %s %s t=%g %dx%d msaa %d cull %d: %d draws, %.2f ms CPU per draw (least of batches of 10; "
