@@ -78,6 +78,7 @@ Renderer::Renderer(const ShipModel& ship, RenderOptions opt) : opt_(std::move(op
   I.ice = link(kLitVertex, kIceFragment);
   I.flat = link(kLitVertex, kFlatFragment);
   I.overlay = link(kOverlayVertex, kOverlayFragment);
+  I.overlay_solid = link(kOverlayVertex, kOverlaySolidFragment);
 
   // the ship: static, in the body frame
   const Mesh mesh = make_ship_mesh(ship, opt_.look);
@@ -138,6 +139,9 @@ Renderer::~Renderer() {
     if (I.font_tex) glDeleteTextures(1, &I.font_tex);
     for (GLuint p : {I.solid, I.ice, I.flat}) glDeleteProgram(p);
     glDeleteProgram(I.overlay);
+    glDeleteProgram(I.overlay_solid);
+    if (I.occ_rb) glDeleteRenderbuffers(1, &I.occ_rb);
+    if (I.occ_fbo) glDeleteFramebuffers(1, &I.occ_fbo);
     glDeleteRenderbuffers(1, &I.colour_rb);
     glDeleteRenderbuffers(1, &I.depth_rb);
     glDeleteFramebuffers(1, &I.fbo);
@@ -189,14 +193,42 @@ FrameView frame_view(const RenderScene& s, int w, int h) {
 /// The dynamic geometry, in this order: the ice walls near the focus, the
 /// visible pieces, the extra solids | the channel's stencil fan | the intact
 /// ice's top quad.
-DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d) {
+/// `occ` (may be null): pieces and runs of wall hidden behind the ship are left out.
+DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d, const OcclusionMap* occ) {
   const Camera& cam = s.camera;
   const Vec2 o = s.origin_E;
   d.clear();
+  const BodyFrame body{s.ship.x, s.ship.y, std::cos(s.ship.psi), std::sin(s.ship.psi)};
+  // a triangle (counter-clockwise from outside, as the meshes are) seen from
+  // behind, by more than 0.06 deg from edge-on: back-face culling drops it
+  const V3f eye_rel(float(cam.eye.x() - o.x()), float(cam.eye.y() - o.y()), float(cam.eye.z()));
+  const V3f look_dir = V3f(float(cam.target.x() - cam.eye.x()), float(cam.target.y() - cam.eye.y()),
+                           float(cam.target.z() - cam.eye.z())).normalized();
+  const auto back_facing = [&](const Vertex& a, const Vertex& b, const Vertex& c) {
+    const V3f pa(a.p[0], a.p[1], a.p[2]), pb(b.p[0], b.p[1], b.p[2]), pc(c.p[0], c.p[1], c.p[2]);
+    const V3f n = (pb - pa).cross(pc - pa);
+    const float nn = n.norm();
+    if (!(nn > 0.0f)) return false;
+    const V3f to_eye = cam.orthographic ? V3f(-look_dir) : V3f((eye_rel - pa).normalized());
+    return n.dot(to_eye) < -1e-3f * nn;
+  };
   const float top = float(s.ice_top_z), bottom = float(s.ice_bottom_z);
   if (s.has_ice) {
     const double r2 = s.view_radius * s.view_radius;
+    constexpr std::size_t kRun = 8;   // walls are tested for occlusion in runs of this many segments
+    bool run_hidden = false;
     for (std::size_t i = 0; !cam.orthographic && i + 1 < s.edge.size(); ++i) {   // from straight above walls have no area
+      if (occ && i % kRun == 0) {
+        Eigen::Vector3f lo = body(s.edge[i].x(), s.edge[i].y(), bottom), hi = lo;
+        for (std::size_t k = i; k <= std::min(i + kRun, s.edge.size() - 1); ++k)
+          for (const float z : {bottom, top}) {
+            const Eigen::Vector3f q = body(s.edge[k].x(), s.edge[k].y(), z);
+            lo = lo.cwiseMin(q);
+            hi = hi.cwiseMax(q);
+          }
+        run_hidden = occ->hides(lo, hi);
+      }
+      if (run_hidden) continue;
       const Vec2& a = s.edge[i];
       const Vec2& b = s.edge[i + 1];
       if ((a - s.focus_E).squaredNorm() > r2 && (b - s.focus_E).squaredNorm() > r2) continue;
@@ -215,6 +247,8 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
     const auto& pieces = s.debris->pieces();
     const auto& shapes = s.debris->shapes();
     const Vec2 eye_xy(cam.eye.x(), cam.eye.y());
+    const double view_h = s.viewport.h > 0 ? double(s.viewport.h) : 720.0;
+    const double px_per_rad = view_h / (2.0 * std::tan(0.5 * cam.fov_y));
     for (std::uint32_t idx : s.visible_pieces) {
       const Piece& p = pieces[idx];
       const PieceShape& shape = shapes[p.shape];
@@ -222,16 +256,27 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
       // no sides either
       const bool flat = !p.in_contact && p.tilt.w() > 0.99995;
       std::size_t count = shape.mesh.vertices.size();
+      if (occ) {
+        // the sphere about the centre that holds the piece (and its rim, 1.2 cm up)
+        float r2max = 0.0f;
+        for (const Vertex& v : shape.mesh.vertices) r2max = std::max(r2max, v.p[0] * v.p[0] + v.p[1] * v.p[1] + v.p[2] * v.p[2]);
+        const float r = std::sqrt(r2max) + 0.02f;
+        const Eigen::Vector3f c = body(p.centre_E.x(), p.centre_E.y(), p.z);
+        if (occ->hides(c - Eigen::Vector3f::Constant(r), c + Eigen::Vector3f::Constant(r))) continue;
+      }
       if (flat) {
         const bool top_only = cam.orthographic || (p.centre_E - eye_xy).squaredNorm() > 150.0 * 150.0;
         count = top_only ? shape.top_vertices : shape.mesh.vertices.size() - shape.bottom_vertices;
       }
       const Eigen::Matrix3f R = p.rotation().cast<float>();
       const V3f t(float(p.centre_E.x() - o.x()), float(p.centre_E.y() - o.y()), float(p.z));
+      const std::size_t piece_first = d.size();
       const auto emit = [&](const Vertex& v) {
         const V3f q = R * V3f(v.p[0], v.p[1], v.p[2]) + t;
         const V3f n = R * V3f(v.n[0], v.n[1], v.n[2]);
         d.push_back(Vertex{{q.x(), q.y(), q.z()}, {n.x(), n.y(), n.z()}, {v.c[0], v.c[1], v.c[2], v.c[3]}});
+        if ((d.size() - piece_first) % 3 == 0 && back_facing(d[d.size() - 3], d[d.size() - 2], d[d.size() - 1]))
+          d.resize(d.size() - 3);   // GL would cull it (the margin leaves the nearly edge-on to GL)
       };
       // layout: top, sides, bottom (PieceShape).  The top twice: in the
       // outline colour at full size, then tinted, drawn in a little from the
@@ -243,6 +288,26 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
                       static_cast<std::uint8_t>(kFloeTop[1] + fl * (kFlash[1] - kFloeTop[1])),
                       static_cast<std::uint8_t>(kFloeTop[2] + fl * (kFlash[2] - kFloeTop[2])), 255};
       const float inset = float(std::max(0.55, 1.0 - (cam.orthographic ? 0.35 : 0.22) / std::max(shape.radius, 0.3)));
+      // a rim under a pixel wide (far off): one top in the mean of the rim
+      // and the tint over the top's area, which is what the pixel shows of
+      // the two (half the triangles of the far floes, which llvmpipe's
+      // multisampled rasterizer pays for whatever their size)
+      // (perspective views only: from above the floes are all about as far,
+      // and the rims of a small frame's top view, about a pixel, show)
+      const double rim_m = (1.0 - inset) * shape.radius;
+      if (!cam.orthographic && rim_m * px_per_rad < std::max(1e-3, double((t - eye_rel).norm()))) {
+        const float a = inset * inset;   // the tint's share of the top
+        const Rgba mean{static_cast<std::uint8_t>(std::lround(kFloeRim[0] + a * (tint[0] - kFloeRim[0]))),
+                        static_cast<std::uint8_t>(std::lround(kFloeRim[1] + a * (tint[1] - kFloeRim[1]))),
+                        static_cast<std::uint8_t>(std::lround(kFloeRim[2] + a * (tint[2] - kFloeRim[2]))), 255};
+        for (std::size_t k = 0; k < shape.top_vertices; ++k) {
+          Vertex v = shape.mesh.vertices[k];
+          std::copy(mean.begin(), mean.end(), v.c);
+          emit(v);
+        }
+        for (std::size_t k = shape.top_vertices; k < count; ++k) emit(shape.mesh.vertices[k]);
+        continue;
+      }
       for (std::size_t k = 0; k < shape.top_vertices; ++k) {
         Vertex v = shape.mesh.vertices[k];
         std::copy(kFloeRim.begin(), kFloeRim.end(), v.c);
@@ -283,6 +348,11 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
     const std::vector<Vec2>& ch = s.channel;
     auto rel2 = [&](const Vec2& p) { return Vec2(p - o); };
     auto tri = [&](const Vec2& a, const Vec2& b, const Vec2& c) {
+      if (occ) {
+        // hidden behind the ship, so is the ice top there: its parity does not matter
+        const Eigen::Vector3f qa = body(a.x(), a.y(), top), qb = body(b.x(), b.y(), top), qc = body(c.x(), c.y(), top);
+        if (occ->hides(qa.cwiseMin(qb).cwiseMin(qc), qa.cwiseMax(qb).cwiseMax(qc))) return;
+      }
       const Vec2 ra = rel2(a), rb = rel2(b), rc = rel2(c);
       d.push_back(vtx(float(ra.x()), float(ra.y()), top, 0, 0, 1, kIceTop));
       d.push_back(vtx(float(rb.x()), float(rb.y()), top, 0, 0, 1, kIceTop));
@@ -474,6 +544,39 @@ void clear_background(const FrameView& v, const Eigen::Vector3f& sky) {
   glScissor(v.x0, v.y0, w, h);
 }
 
+/// The split layout's background: the frame's cells (cut at the panels'
+/// edges) that no panel covers are cleared dark; the panels clear their own
+/// (a full-frame clear under them would write every sample twice).
+void clear_outside(const std::vector<RenderScene>& panels, int w, int h) {
+  std::vector<int> xs = {0, w}, ys = {0, h};
+  for (const RenderScene& p : panels) {
+    const PixelRect r = p.viewport;
+    if (r.w <= 0 || r.h <= 0) continue;
+    xs.insert(xs.end(), {std::clamp(r.x, 0, w), std::clamp(r.x + r.w, 0, w)});
+    ys.insert(ys.end(), {std::clamp(r.y, 0, h), std::clamp(r.y + r.h, 0, h)});
+  }
+  std::sort(xs.begin(), xs.end());
+  xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+  std::sort(ys.begin(), ys.end());
+  ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
+  glEnable(GL_SCISSOR_TEST);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glClearColor(0.03f, 0.07f, 0.11f, 1.0f);
+  for (std::size_t j = 0; j + 1 < ys.size(); ++j)
+    for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
+      bool covered = false;
+      for (const RenderScene& p : panels) {
+        const PixelRect r = p.viewport;
+        if (r.w > 0 && r.h > 0 && xs[i] >= r.x && xs[i + 1] <= r.x + r.w && ys[j] >= r.y && ys[j + 1] <= r.y + r.h) covered = true;
+      }
+      if (covered) continue;
+      // rows from the top in the image are framebuffer rows (the projections flip y)
+      glScissor(xs[i], ys[j], xs[i + 1] - xs[i], ys[j + 1] - ys[j]);
+      glClear(GL_COLOR_BUFFER_BIT);
+    }
+  glDisable(GL_SCISSOR_TEST);
+}
+
 /// The 3-D scene: the ship, the walls and pieces, the channel into the
 /// stencil, the intact ice's top outside it.
 }  // namespace
@@ -594,6 +697,8 @@ void Renderer::Impl::draw_overlay(const RenderScene& s, int w, int h) {
   glDisable(GL_DEPTH_TEST);
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glUseProgram(I.overlay_solid);
+  glUniform2f(I.uloc(I.overlay_solid, "u_size"), float(w), float(h));
   glUseProgram(I.overlay);
   glUniform2f(I.uloc(I.overlay, "u_size"), float(w), float(h));
   glUniform1i(I.uloc(I.overlay, "u_font"), 0);
@@ -602,7 +707,20 @@ void Renderer::Impl::draw_overlay(const RenderScene& s, int w, int h) {
   glBindVertexArray(I.ov_vao);
   glBindBuffer(GL_ARRAY_BUFFER, I.ov_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(I.ov.size() * sizeof(OverlayVertex)), I.ov.data(), GL_STREAM_DRAW);
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(I.ov.size()));
+  // in the order built (blending), in runs of glyphs (u >= 0) and of plain quads
+  const std::size_t n = I.ov.size();
+  GLuint current = 0;
+  for (std::size_t first = 0; first < n;) {
+    const bool glyph = I.ov[first].u >= 0;
+    std::size_t end = first;
+    while (end < n && (I.ov[end].u >= 0) == glyph) end += 3;   // whole triangles
+    end = std::min(end, n);
+    const GLuint prog = glyph ? I.overlay : I.overlay_solid;
+    if (prog != current) glUseProgram(prog);
+    current = prog;
+    glDrawArrays(GL_TRIANGLES, static_cast<GLint>(first), static_cast<GLsizei>(end - first));
+    first = end;
+  }
 }
 
 /// Resolves the multisampled frame and reads it into `image`.
@@ -623,11 +741,13 @@ void Renderer::Impl::read_back(const RenderOptions& opt, Image& image) {
     throw std::runtime_error("render: OpenGL error " + std::to_string(e) + " while drawing");
 }
 
-void Renderer::Impl::draw_view(const RenderScene& s, int x0, int y0, int w, int h, const Eigen::Vector3f& sky) {
+void Renderer::Impl::draw_view(const RenderScene& s, int view_index, int x0, int y0, int w, int h,
+                               const Eigen::Vector3f& sky) {
   FrameView v = frame_view(s, w, h);                                  // camera
   v.x0 = x0;
   v.y0 = y0;
-  const DynamicParts parts = build_dynamic_geometry(s, dyn);          // walls, pieces | channel | ice top | marks
+  const OcclusionMap* occ = cull_hidden ? occlusion_map(s, view_index, w, h) : nullptr;   // a camera fixed to the ship
+  const DynamicParts parts = build_dynamic_geometry(s, dyn, occ);     // walls, pieces | channel | ice top | marks
   triangles += static_cast<std::size_t>(ship_vertices + parts.solid_count) / 3;
   glViewport(x0, y0, w, h);
   clear_background(v, sky);                                           // water and sky
@@ -637,21 +757,21 @@ void Renderer::Impl::draw_view(const RenderScene& s, int x0, int y0, int w, int 
 const Image& Renderer::draw(const RenderScene& s) {
   Impl& I = *impl_;
   I.make_current();
+  I.cull_hidden = opt_.cull_hidden;
   glBindFramebuffer(GL_FRAMEBUFFER, I.fbo);
   const Eigen::Vector3f sky(0.74f, 0.81f, 0.88f);
   I.triangles = 0;
   if (s.panels.empty()) {
-    I.draw_view(s, 0, 0, opt_.width, opt_.height, sky);
+    I.draw_view(s, 0, 0, 0, opt_.width, opt_.height, sky);
   } else {
     // split layout: the panels' viewports (rows from the top: the
     // projection's y flip makes framebuffer rows image rows), the rest dark
-    glDisable(GL_SCISSOR_TEST);
-    glClearColor(0.03f, 0.07f, 0.11f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
-    for (const RenderScene& p : s.panels) {
+    clear_outside(s.panels, opt_.width, opt_.height);
+    for (std::size_t i = 0; i < s.panels.size(); ++i) {
+      const RenderScene& p = s.panels[i];
       const PixelRect r = p.viewport;
       if (r.w <= 0 || r.h <= 0) continue;
-      I.draw_view(p, r.x, r.y, r.w, r.h, sky);
+      I.draw_view(p, 1 + static_cast<int>(i), r.x, r.y, r.w, r.h, sky);
     }
   }
   glDisable(GL_SCISSOR_TEST);
