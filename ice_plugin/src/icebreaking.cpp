@@ -173,9 +173,18 @@ void integrate_split(const Hull& hull, const AreaLaw& law, const Vec2& q0, const
     (distance(p, j0) <= distance(p, j1) ? lo : hi) = mid;
   }
   const Vec2 m = q0 + 0.5 * (lo + hi) * (q1 - q0);
+  // The short way is the one with less waterline between the two segments
+  // (not fewer segments: nodes are dense at a stem).
   const std::size_t forward = (j1 + n - j0) % n;  // segments from j0 to j1 walking +index
+  const double P = hull.perimeter();
+  const auto arc_between = [&](std::size_t from_node, std::size_t to_node) {
+    const double d = hull.arc_start(to_node) - hull.arc_start(from_node);
+    return d < 0 ? d + P : d;
+  };
+  const double arc_forward = arc_between((j0 + 1) % n, j1);    // nodes j0+1 ... j1
+  const double arc_backward = arc_between((j1 + 1) % n, j0);   // nodes j1+1 ... j0
   integrate_piece(hull, law, q0, m, j0, za);
-  if (n - forward <= forward) {  // walking -index: j0's first node, then down to j1's second
+  if (arc_backward <= arc_forward) {  // walking -index: j0's first node, then down to j1's second
     integrate_piece(hull, law, m, hull.node(j0), j0, za);
     for (std::size_t k = 1; k < n - forward; ++k) {
       const std::size_t i = (j0 + n - k) % n;

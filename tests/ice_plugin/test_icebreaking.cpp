@@ -3,6 +3,7 @@
 #include "levelice/ice/ice_sheet.hpp"
 #include "levelice/ice/icebreaking.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -142,34 +143,53 @@ TEST_CASE("stem symmetry holds whatever the node positions", "[icebreaking][stem
 
 TEST_CASE("a deep bite at a sharp stem does not depend on where the stem's sides have nodes",
           "[icebreaking][stem][spacing]") {
-  // MODEL.md section 12, decision 2.  Two hulls with the same waterline: the
-  // second has an extra node on each side of the stem, 0.3 m from it, on the
-  // straight side (collinear, the same slope).  The regions of those short
-  // segments end where the bisectors of the stem and of the extra node meet,
-  // 0.3 / cos(26.57 deg) = 0.335 m behind the stem: a straight edge deeper
-  // than that crosses the centreline between the two long segments, which
-  // are not neighbours.  The contact area and forces must be the same.
+  // MODEL.md section 12, decision 2.  Hulls with the same waterline: the
+  // others have extra nodes on each side of the stem, on the straight side
+  // (collinear, the same slope), and may start their numbering elsewhere.
+  // The regions of the short segments end where the bisectors of the stem
+  // and of the first extra node meet, L0 / cos(26.57 deg) behind the stem:
+  // a straight edge deeper than that crosses the centreline between
+  // segments that are not neighbours.  The contact area and forces must be
+  // the same.  With three extra nodes a side there are fewer segments round
+  // the stern than through the stem: the closure must still go the short
+  // way along the waterline.
   const double v = deg(90), phi = deg(60);
   const Vec2 stem(10, 0), port(4, 3), stbd(4, -3);
   const Vec2 tp = (port - stem).normalized(), ts = (stbd - stem).normalized();
-  const Hull plain = Hull::make({stem, port, {-10, 3}, {-10, -3}, stbd, stem}, {phi, phi, v, v, phi, phi}, "test",
-                                "hull.waterline");
-  const Hull split = Hull::make({stem, stem + 0.3 * tp, port, {-10, 3}, {-10, -3}, stbd, stem + 0.3 * ts, stem},
-                                {phi, phi, phi, v, v, phi, phi, phi}, "test", "hull.waterline");
-  for (double depth : {0.2, 0.5, 1.0, 2.0}) {
-    CAPTURE(depth);
-    const IceEvaluation a = sheet_at_x(10 - depth, 0.6, plain, Pose2{}).evaluate(plain, Pose2{}, Twist2{5, 0, 0});
-    const IceEvaluation b = sheet_at_x(10 - depth, 0.6, split, Pose2{}).evaluate(split, Pose2{}, Twist2{5, 0, 0});
-    REQUIRE(a.loads.zones.size() == 1);
-    REQUIRE(b.loads.zones.size() == 1);
-    // the overlap triangle, depth d and half-width d tan(26.57) = d / 2, below
-    // sides at 60 deg: Eq. 3 while the depth below a side, d sin(26.57) <=
-    // h / tan 60 (d <= 0.775 m), A = d^2 / 2 / cos 60 = d^2
-    if (depth < 0.77) CHECK(a.loads.zones[0].area == Approx(depth * depth).epsilon(1e-9));
-    CHECK(b.loads.zones[0].area == Approx(a.loads.zones[0].area).epsilon(2e-3));
-    CHECK(b.loads.zones[0].vertical == Approx(a.loads.zones[0].vertical).epsilon(2e-3));
-    CHECK(b.loads.tau(0) == Approx(a.loads.tau(0)).epsilon(2e-3));
-    CHECK(std::abs(b.loads.tau(1)) < 1e-6 * std::abs(b.loads.tau(0)));
+  auto make = [&](const std::vector<double>& extra, std::size_t start) {
+    std::vector<Vec2> p{stem};
+    std::vector<double> sl{phi};
+    for (double e : extra) { p.push_back(stem + e * tp); sl.push_back(phi); }
+    p.insert(p.end(), {port, {-10, 3}, {-10, -3}, stbd});
+    sl.insert(sl.end(), {phi, v, v, phi});
+    for (auto it = extra.rbegin(); it != extra.rend(); ++it) { p.push_back(stem + *it * ts); sl.push_back(phi); }
+    std::rotate(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(start), p.end());
+    std::rotate(sl.begin(), sl.begin() + static_cast<std::ptrdiff_t>(start), sl.end());
+    p.push_back(p.front());
+    sl.push_back(sl.front());
+    return Hull::make(p, sl, "test", "hull.waterline");
+  };
+  const Hull plain = make({}, 0);
+  struct Case { std::vector<double> extra; std::size_t start; };
+  for (const Case& c : {Case{{0.3}, 0}, Case{{0.3, 0.6}, 0}, Case{{0.2, 0.45, 0.7}, 0}, Case{{0.3, 0.6}, 4},
+                        Case{{0.2, 0.45, 0.7}, 2}}) {
+    const Hull split = make(c.extra, c.start);
+    for (double depth : {0.2, 0.5, 1.0, 2.0}) {
+      CAPTURE(c.extra.size(), c.start, depth);
+      const IceEvaluation a = sheet_at_x(10 - depth, 0.6, plain, Pose2{}).evaluate(plain, Pose2{}, Twist2{5, 0, 0});
+      const IceEvaluation b = sheet_at_x(10 - depth, 0.6, split, Pose2{}).evaluate(split, Pose2{}, Twist2{5, 0, 0});
+      REQUIRE(a.loads.zones.size() == 1);
+      REQUIRE(b.loads.zones.size() == 1);
+      // the overlap triangle, depth d and half-width d tan(26.57) = d / 2, below
+      // sides at 60 deg: Eq. 3 while the depth below a side, d sin(26.57) <=
+      // h / tan 60 (d <= 0.775 m), A = d^2 / 2 / cos 60 = d^2
+      if (depth < 0.77) CHECK(a.loads.zones[0].area == Approx(depth * depth).epsilon(1e-9));
+      CHECK(b.loads.zones[0].area == Approx(a.loads.zones[0].area).epsilon(2e-3));
+      CHECK(b.loads.zones[0].vertical == Approx(a.loads.zones[0].vertical).epsilon(2e-3));
+      CHECK(b.loads.tau(0) == Approx(a.loads.tau(0)).epsilon(2e-3));
+      CHECK(std::abs(b.loads.tau(1)) < 1e-6 * std::abs(b.loads.tau(0)));
+      CHECK(std::abs(b.loads.tau(2)) < 1e-5 * std::abs(b.loads.tau(0)));
+    }
   }
 }
 
