@@ -203,8 +203,8 @@ def main():
     for dt in STEPS:
         out = os.path.join(args.out, "transit_dt_ensemble_%g" % dt)
         cmd = [args.bin, "ensemble", "scenes/transit.toml", "--runs", str(DT_RUNS), "--jobs", str(max(1, args.jobs)),
-               "--no-plot", "--out", out, "--set", "stepper.dt=%g" % dt, "--set", "run.seed=%d" % DT_SEED]
-        subprocess.run(cmd + ["--force"], cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+               "--no-plot", "--out", out, "--force", "--set", "stepper.dt=%g" % dt, "--set", "run.seed=%d" % DT_SEED]
+        subprocess.run(cmd, cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
         with open(os.path.join(ROOT, out, "summary.json")) as f:
             dt_ens[dt] = json.load(f), cmd
         print("validate: transit ensemble at dt %g done" % dt, file=sys.stderr)
@@ -516,10 +516,17 @@ def write_between_markers(path, text):
     rest (section A of validate_ensembles.py, the hand-written sections); a new report gets the header."""
     begin, end = "<!-- cases:begin -->", "<!-- cases:end -->"
     doc = open(path).read() if os.path.exists(path) else HEADER
-    if begin in doc and end in doc:
+    if begin in doc and end in doc and doc.index(begin) < doc.index(end):
         a, b = doc.index(begin) + len(begin), doc.index(end)
         doc = doc[:a] + "\n" + text + doc[b:]
+    elif begin in doc or end in doc:
+        sys.exit("validate.py: %s has only one of %s and %s, or them in the wrong order: mend it by hand"
+                 % (path, begin, end))
     else:
+        # a report from before the markers: its sections 1-9 ran from "## 1." to the end
+        old = doc.find("\n## 1. Calibration of Cl and Cv")
+        if old >= 0:
+            doc = doc[:old + 1]
         doc = doc.rstrip("\n") + "\n\n" + begin + "\n" + text + end + "\n"
     with open(path, "w") as f:
         f.write(doc)
