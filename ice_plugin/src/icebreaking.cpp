@@ -154,13 +154,13 @@ void integrate_split(const Hull& hull, const AreaLaw& law, const Vec2& q0, const
   // the point where the bisectors of neighbouring nodes meet, the regions of
   // the corner's short segments end), or in neighbours whose shared bisector
   // the piece does not cross.  Close the piece through the nodes in between
-  // by a fan from its midpoint m: j0 gets q0 -> m -> its node towards j1,
+  // by a fan from m, where the piece meets the boundary between j0's and
+  // j1's regions (equal distance to the two segments, by bisection, so a
+  // symmetric bite stays symmetric): j0 gets q0 -> m -> its node towards j1,
   // each segment between gets the triangle from m to its two nodes, j1 gets
   // its node -> m -> q1, the short way round the waterline (MODEL.md section
   // 12, decision 2).  Without the fan the piece went to one segment unclosed
-  // and the corner segments' share was lost.  m is where the piece meets the
-  // boundary between j0's and j1's regions (equal distance to the two
-  // segments, by bisection), so a symmetric bite stays symmetric.
+  // and the corner segments' share was lost.
   const auto distance = [&](const Vec2& p, std::size_t j) {
     const HullSegment& sg = hull.segment(j);
     const double s = std::clamp((p - sg.a).dot(sg.t), 0.0, sg.length);
