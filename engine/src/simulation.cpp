@@ -10,6 +10,8 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -35,10 +37,6 @@ struct StageClock {
   }
   void restart() { if (on) t = Clock::now(); }
 };
-
-double scaled_norm(const Vec3& t, double length) {
-  return std::sqrt(t(0) * t(0) + t(1) * t(1) + (t(2) / length) * (t(2) / length));
-}
 
 double ratio_of(const IceEvaluation& e) { return e.loads.max_break_ratio(); }
 
@@ -130,21 +128,19 @@ void ShipSimulation::advance(const KinematicState& s, const ControlState& c, dou
   }
   const double length = scenario_.ship.dims.lpp;
   const StepperOptions& opt = scenario_.stepper;
-  Vec3 acc = s.nu_dot;                    // predictor: nu_dot(k+1) = nu_dot(k)
-  Vec3 tau_prev = mass_ * acc;            // the force the predictor assumes
-  a.converged = false;
-  for (int i = 0; i < opt.max_iterations; ++i) {
-    const KinematicState trial = newmark_advance(s, acc, h);
-    a.forces = assemble_forces(ctx_, trial, c, &a.eval);
-    ++profile_.evaluations;
-    ++a.iterations;
-    const Vec3& tau = a.forces.total;
-    const double scale = std::max({scaled_norm(tau, length), scaled_norm(tau_prev, length), 1.0});
-    a.residual = scaled_norm(tau - tau_prev, length) / scale;   // Eq. 35
-    tau_prev = tau;
-    acc = mass_inv_ * tau;
-    if (a.residual < opt.tolerance) { a.converged = true; break; }
-  }
+  // the iteration of the step (newmark.hpp, iterate_force): the first trial
+  // with the predictor nu_dot(k+1) = nu_dot(k), the others with M^-1 x
+  const ForceIteration it = iterate_force(
+      mass_ * s.nu_dot, length, opt.tolerance, opt.max_iterations, [&](const Vec3& x, int i) {
+        const KinematicState trial = newmark_advance(s, i == 0 ? s.nu_dot : Vec3(mass_inv_ * x), h);
+        a.forces = assemble_forces(ctx_, trial, c, &a.eval);
+        ++profile_.evaluations;
+        return a.forces.total;
+      });
+  a.iterations = it.iterations;
+  a.converged = it.converged;
+  a.residual = it.residual;
+  const Vec3 acc = mass_inv_ * it.force;
   a.state = newmark_advance(s, acc, h);
 }
 

@@ -214,6 +214,20 @@ double normal_velocity_at(const Hull& hull, const Vec2& p_B, std::size_t j, cons
 }  // namespace
 
 namespace {
+// The point of a polyline that halves its length (its first point when it
+// has no length).
+Vec2 path_middle(const std::vector<Vec2>& path) {
+  double total = 0;
+  for (std::size_t k = 1; k < path.size(); ++k) total += (path[k] - path[k - 1]).norm();
+  double left = 0.5 * total;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const double piece = (path[k] - path[k - 1]).norm();
+    if (piece >= left && piece > 0) return path[k - 1] + (left / piece) * (path[k] - path[k - 1]);
+    left -= piece;
+  }
+  return path.empty() ? Vec2(0, 0) : path.back();
+}
+
 // The edge points the chords of the opening angle end at: walking from
 // `centre` backwards and forwards, the first node at distance >= radius (or
 // the edge's end), at most max_nodes each way (MODEL.md section 12, decision 5).
@@ -369,13 +383,17 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
       zl.segments = std::move(buffer);
     }
     za.clear();
-    // local ice at the zone's middle node (MODEL.md section 13): the means
-    // in uniform ice
+    // local ice at the middle of the zone's contact path (MODEL.md section
+    // 12, decision 23): the means in uniform ice.  The point halves the
+    // path's length, so it moves continuously as nodes enter and leave the
+    // zone (a node enters at the waterline, where the path's crossing was);
+    // the middle node jumped by a node spacing instead, and with it the
+    // crushing force by the field's change over that spacing.
     const IceEdge::NodeId centre = zone.nodes[zone.nodes.size() / 2];
     IceProperties ice = mean_ice;
     double char_length = model.char_length;
     if (!uniform) {
-      const LocalIce local = model.conditions.at(edge.position(centre));
+      const LocalIce local = model.conditions.at(pose.to_earth(path_middle(zone.path_B)));
       ice.thickness *= local.thickness;
       ice.flexural_strength *= local.flexural_strength;
       ice.crushing_strength *= local.crushing_strength;
@@ -428,10 +446,13 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
       sl.vt = v_rel.dot(sg.t);
       const double vn1 = sl.vn * sg.cos_phi;                  // sliding speed along the slope
       sl.crushing = ice.crushing_strength * sl.area;          // Eq. 5
+      // (below the smoothing speed the magnitude grows with the speed:
+      // decision 24)
       const double speed = std::hypot(sl.vt, vn1);
+      const double per_speed = std::max(speed, ice.friction_smoothing_speed);
       if (speed > 1e-9) {
-        sl.friction_h = ice.friction * sl.crushing * sl.vt / speed;   // Eq. 6
-        sl.friction_v = ice.friction * sl.crushing * vn1 / speed;     // Eq. 7
+        sl.friction_h = ice.friction * sl.crushing * sl.vt / per_speed;   // Eq. 6
+        sl.friction_v = ice.friction * sl.crushing * vn1 / per_speed;     // Eq. 7
       }
       sl.horizontal = sl.crushing * sg.sin_phi + sl.friction_v * sg.cos_phi;  // Eq. 8
       sl.vertical = sl.crushing * sg.cos_phi - sl.friction_v * sg.sin_phi;    // Eq. 9

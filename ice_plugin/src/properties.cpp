@@ -36,6 +36,7 @@ void IceProperties::validate(const std::string& where) const {
   require_value(std::isfinite(min_radius_fraction) && min_radius_fraction > 0 && min_radius_fraction <= 1,
                 min_radius_fraction, where, "ice.min_radius_fraction", "in (0, 1]");
   require_in(min_ramp_depth, 0, 1, where, "ice.min_ramp_depth", "m");
+  require_in(friction_smoothing_speed, 0, 1, where, "ice.friction_smoothing_speed", "m/s");
   variability.validate(where);
 }
 

@@ -435,6 +435,7 @@ const std::vector<Field<Scenario>>& scene_schema() {
     f.push_back(number("ice.min_opening_angle_deg", &S::ice, &I::min_opening_angle, from_deg));
     f.push_back(number("ice.min_radius_fraction", &S::ice, &I::min_radius_fraction));
     f.push_back(number("ice.min_ramp_depth", &S::ice, &I::min_ramp_depth));
+    f.push_back(number("ice.friction_smoothing_speed", &S::ice, &I::friction_smoothing_speed));
     // randomly varying ice (MODEL.md section 13)
     const auto field = [&f](const std::string& name, RandomFieldSpec IceVariability::*member) {
       f.push_back({"ice." + name + "_cov", [member](S& s, const toml::node& n, const Context& c) {

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <vector>
 
 using namespace levelice;
 
@@ -136,4 +137,118 @@ TEST_CASE("newmark_advance of a steady turn lands on the vertices of a regular p
   CHECK(std::abs(s.eta.y - rp * (std::cos(ph) - std::cos(ph + n * theta))) < 1e-9 * rp);
   CHECK(close(s.eta.psi, psi0 + n * theta, 1e-12));
   CHECK(s.nu == Vec3(U, V, r));
+}
+
+// ---------------------------------------------------------------------------
+// The step's iteration (iterate_force, Eq. 35 with Aitken relaxation): on
+// linear maps G(x) = lambda x + b the fixed point is b / (1 - lambda), and
+// Aitken's second update lands on it exactly (w = 1 / (1 - lambda)) where the
+// plain iteration x <- G(x) contracts slowly, oscillates for ever
+// (lambda = -1) or diverges (lambda < -1).
+
+namespace {
+
+constexpr double kLpp = 80.0;
+
+/// evaluations the plain iteration needs (max + 1: never)
+int plain_iterations(double lambda, const Vec3& b, const Vec3& x0, int max) {
+  Vec3 x = x0;
+  for (int i = 0; i < max; ++i) {
+    const Vec3 tau = lambda * x + b;
+    const double scale = std::max({force_norm(tau, kLpp), force_norm(x, kLpp), 1.0});
+    if (force_norm(tau - x, kLpp) / scale < 1e-3) return i + 1;
+    x = tau;
+  }
+  return max + 1;
+}
+
+}  // namespace
+
+TEST_CASE("iterate_force: Aitken finds the fixed point of a linear force law the plain iteration misses",
+          "[newmark][iteration]") {
+  const Vec3 b(1.2e6, -3.0e5, 4.0e7);   // N, N, N m
+  const Vec3 x0(0.0, 0.0, 0.0);
+  for (const double lambda : {0.5, -0.5, -1.0, -1.5, -3.0}) {
+    CAPTURE(lambda);
+    const Vec3 fixed = b / (1.0 - lambda);
+    const ForceIteration it =
+        iterate_force(x0, kLpp, 1e-3, 30, [&](const Vec3& x, int) { return Vec3(lambda * x + b); });
+    CHECK(it.converged);
+    CHECK(it.iterations <= 3);   // x0, G(x0), then the exact fixed point
+    CHECK(force_norm(it.force - fixed, kLpp) < 1e-3 * force_norm(fixed, kLpp));
+    if (lambda <= -1.0) CHECK(plain_iterations(lambda, b, x0, 30) == 31);   // never converges
+  }
+  // a slow contraction: the factor 1/(1 - 0.95) = 20 is kept at 4, still far
+  // fewer evaluations than the plain iteration's
+  const ForceIteration slow =
+      iterate_force(x0, kLpp, 1e-3, 60, [&](const Vec3& x, int) { return Vec3(0.95 * x + b); });
+  CHECK(slow.converged);
+  CHECK(force_norm(slow.force - b / 0.05, kLpp) < 2e-2 * force_norm(b / 0.05, kLpp));
+  CHECK(plain_iterations(0.95, b, x0, 300) > 3 * slow.iterations);   // 78 against 20
+}
+
+TEST_CASE("iterate_force: a force that does not depend on the state converges at once", "[newmark][iteration]") {
+  const Vec3 b(5.0e5, 1.0e4, -2.0e6);
+  int calls = 0;
+  // the predictor already right: one evaluation
+  ForceIteration it = iterate_force(b, kLpp, 1e-3, 30, [&](const Vec3&, int) { ++calls; return b; });
+  CHECK(it.converged);
+  CHECK(it.iterations == 1);
+  CHECK(calls == 1);
+  // a wrong predictor: the second trial uses G(x0) itself, bit for bit
+  std::vector<Vec3> seen;
+  it = iterate_force(Vec3::Zero(), kLpp, 1e-3, 30, [&](const Vec3& x, int i) {
+    CHECK(i == static_cast<int>(seen.size()));
+    seen.push_back(x);
+    return b;
+  });
+  CHECK(it.converged);
+  CHECK(it.iterations == 2);
+  REQUIRE(seen.size() == 2);
+  CHECK(seen[1] == b);
+  CHECK(it.force == b);
+  CHECK(it.residual == 0.0);
+}
+
+TEST_CASE("iterate_force: a small contraction is the plain iteration, bit for bit", "[newmark][iteration]") {
+  // |lambda| << 1: converges at the second or third evaluation, every trial
+  // force the plain iterate G(x_{i-1}) (w stays 1 until the third update)
+  const Vec3 b(7.5e5, -2.5e5, 1.0e7);
+  const double lambda = 2e-3;
+  std::vector<Vec3> seen;
+  const ForceIteration it = iterate_force(Vec3::Zero(), kLpp, 1e-3, 30, [&](const Vec3& x, int) {
+    seen.push_back(x);
+    return Vec3(lambda * x + b);
+  });
+  CHECK(it.converged);
+  REQUIRE(seen.size() >= 2);
+  CHECK(seen[1] == Vec3(lambda * seen[0] + b));
+  CHECK(it.iterations == plain_iterations(lambda, b, Vec3::Zero(), 30));
+}
+
+TEST_CASE("iterate_force: a force that jumps has no fixed point and is reported as not converged",
+          "[newmark][iteration]") {
+  // a contact that is on below x = 1 MN and off above it: G jumps by 2 MN
+  const ForceIteration it = iterate_force(Vec3::Zero(), kLpp, 1e-3, 30, [&](const Vec3& x, int) {
+    return Vec3(x(0) < 1.0e6 ? 2.0e6 : 0.0, 0.0, 0.0);
+  });
+  CHECK_FALSE(it.converged);
+  CHECK(it.iterations == 30);
+  CHECK(std::isfinite(it.residual));
+  CHECK(it.residual > 1e-3);
+  CHECK((it.force(0) == 0.0 || it.force(0) == 2.0e6));
+}
+
+TEST_CASE("iterate_force: Eq. 35 weighs the yaw moment by 1 / Lpp", "[newmark][iteration]") {
+  // the moment differs from the predictor's by 50 N m: 50 / Lpp = 0.625 N in
+  // the norm, below 1e-3 of a 1 kN force only through that weight (50 N
+  // unweighted would be 5e-2 of it)
+  int n = 0;
+  const ForceIteration it = iterate_force(Vec3(1000.0, 0.0, 0.0), kLpp, 1e-3, 5, [&](const Vec3&, int) {
+    ++n;
+    return Vec3(1000.0, 0.0, 50.0 * n);
+  });
+  CHECK(it.converged);
+  CHECK(it.iterations == 1);
+  CHECK(it.residual == Approx(50.0 / kLpp / std::hypot(1000.0, 50.0 / kLpp)));
 }

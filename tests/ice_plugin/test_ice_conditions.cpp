@@ -170,19 +170,58 @@ TEST_CASE("a zone's bending load and area use the local ice", "[ice][variability
   REQUIRE(cs.zones.size() == 1);
   const IceLoads loads = evaluate_icebreaking(model, hull, edge, cs, pose, Twist2{1.0, 0, 0});
   const ZoneLoad& z = loads.zones[0];
-  const IceEdge::NodeId centre = cs.zones[0].nodes[cs.zones[0].nodes.size() / 2];
-  const LocalIce l = model.conditions.at(edge.position(centre));
+  // at the middle of the contact path: it runs along x = 0.9 from y = 1 to
+  // y = -1 (the hull's sides), so its middle is (0.9, 0)
+  REQUIRE(cs.zones[0].path_B.front().y() == Approx(1.0));
+  REQUIRE(cs.zones[0].path_B.back().y() == Approx(-1.0));
+  const LocalIce l = model.conditions.at(Vec2(0.9, 0.0));
   CHECK(l.thickness != Approx(1.0).margin(1e-3));
-  CHECK(z.thickness == Approx(0.6 * l.thickness).epsilon(1e-12));
+  CHECK(z.thickness == Approx(0.6 * l.thickness).epsilon(1e-9));
   IceProperties local = ice;
   local.thickness *= l.thickness;
   local.flexural_strength *= l.flexural_strength;
-  CHECK(z.failure_load == Approx(bending_failure_load(local, z.opening_angle)).epsilon(1e-12));
+  CHECK(z.failure_load == Approx(bending_failure_load(local, z.opening_angle)).epsilon(1e-8));
   // the same zone in uniform ice: the mean values
   ice.variability = IceVariability{};
   const IceLoads mean = evaluate_icebreaking(IceModel::make(ice, WaterProperties{}, 5), hull, edge, cs,
                                              pose, Twist2{1.0, 0, 0});
   CHECK(mean.zones[0].failure_load == Approx(bending_failure_load(ice, mean.zones[0].opening_angle)));
+}
+
+TEST_CASE("in varying ice a zone's force does not jump as nodes enter and leave it", "[ice][variability]") {
+  // decision 23: the local ice is taken where the contact path's length is
+  // halved, which moves continuously; the middle node jumped by a node
+  // spacing.  A box hull (sides at y = +-1, 45 deg) 10 cm into a straight
+  // edge along x = 0.9 sways by 0.2 m in 2000 steps: four nodes enter at
+  // one side and four leave at the other, the contact stays 2 m long and
+  // its area constant, so the surge force changes only with the crushing
+  // strength (CoV 0.3, correlation length 1 m) where it is sampled.
+  IceProperties ice;
+  ice.thickness = 0.6;
+  ice.variability.crushing_strength = {0.3, 1.0};
+  const double slope = 45.0 * std::numbers::pi / 180.0;
+  const Hull hull = Hull::make({{-5, -1}, {1, -1}, {1, 1}, {-5, 1}, {-5, -1}}, {slope, slope, slope, slope, slope}, "test",
+                               "hull.waterline");
+  const IceModel model = IceModel::make(ice, WaterProperties{}, 11);
+  std::vector<Vec2> pts;
+  for (int i = 0; i <= 200; ++i) pts.emplace_back(0.9, 5.0 - 0.05 * i);
+  const IceEdge edge(pts, 0.05);
+  double largest_step = 0, smallest = 1e300, largest = 0;
+  double previous = 0;
+  for (int k = 0; k <= 2000; ++k) {
+    const Pose2 pose{0, 0.01 + 1e-4 * k, 0};
+    const ContactSet cs = find_contacts(edge, hull, pose);
+    REQUIRE(cs.zones.size() == 1);
+    const double f = -evaluate_icebreaking(model, hull, edge, cs, pose, Twist2{1.0, 0, 0}).tau(0);
+    if (k > 0) largest_step = std::max(largest_step, std::abs(f - previous));
+    smallest = std::min(smallest, f);
+    largest = std::max(largest, f);
+    previous = f;
+  }
+  // the force varies along the sway by the field (a sizeable change in all),
+  // never by more than 0.5 % of it in one 0.1 mm step
+  CHECK(largest / smallest > 1.02);
+  CHECK(largest_step < 5e-3 * smallest);
 }
 
 TEST_CASE("bad variability values are refused naming the key", "[ice][variability][bad-input]") {

@@ -214,6 +214,54 @@ TEST_CASE("friction has magnitude mu Fcr and opposes the sliding", "[icebreaking
   }
 }
 
+TEST_CASE("below the smoothing speed friction grows with the sliding speed, so it never flips at rest",
+          "[icebreaking][eq6][eq7][friction]") {
+  // decision 24: |f| = mu Fcr min(s / s0, 1), s = |(vt, vn cos phi)|, s0 = 1 cm/s
+  const Hull hull = test::tor_viking_like_hull();
+  IceProperties ice;
+  REQUIRE(ice.friction_smoothing_speed == 0.01);
+  auto evaluate = [&](const Twist2& nu, double s0) {
+    IceProperties i = ice;
+    i.friction_smoothing_speed = s0;
+    IceSheet s(IceModel::make(i, WaterProperties{}), IceEdge(Vec2(30.0, 50), Vec2(34.0, -50), 0.1));
+    s.prepare(hull, Pose2{}, 1.0);
+    return s.evaluate(hull, Pose2{}, nu);
+  };
+  int slow = 0, fast = 0;
+  for (const Twist2 nu : {Twist2{0.004, 0, 0}, Twist2{0.02, 0.003, 0}, Twist2{0, 0.002, 1e-4}, Twist2{3, 0.5, 0.02}}) {
+    const IceEvaluation e = evaluate(nu, 0.01);
+    REQUIRE(!e.loads.zones.empty());
+    for (const ZoneLoad& z : e.loads.zones)
+      for (const SegmentLoad& sl : z.segments) {
+        const HullSegment& seg = hull.segment(sl.segment);
+        const double speed = std::hypot(sl.vt, sl.vn * seg.cos_phi);
+        (speed < 0.01 ? slow : fast) += 1;
+        CHECK(std::hypot(sl.friction_h, sl.friction_v) ==
+              Approx(ice.friction * sl.crushing * std::min(speed / 0.01, 1.0)).epsilon(1e-12));
+        CHECK(sl.friction_h * sl.vt >= 0);
+      }
+  }
+  CHECK(slow > 0);
+  CHECK(fast > 0);
+  // a bow at rest against the edge, swaying by +-0.1 mm/s: the friction
+  // turns over through zero (at most 1 % of mu Fcr each way); Eq. 6-7 as
+  // printed (s0 = 0) switch the whole mu Fcr from one side to the other
+  for (const double s0 : {0.01, 0.0}) {
+    const IceEvaluation plus = evaluate(Twist2{0, 1e-4, 0}, s0), minus = evaluate(Twist2{0, -1e-4, 0}, s0);
+    REQUIRE(plus.loads.zones.size() == minus.loads.zones.size());
+    double ratio = 0;   // largest |fH(+) - fH(-)| / (mu Fcr) over the segments
+    for (std::size_t k = 0; k < plus.loads.zones.size(); ++k)
+      for (std::size_t j = 0; j < plus.loads.zones[k].segments.size(); ++j) {
+        const SegmentLoad& p = plus.loads.zones[k].segments[j];
+        const SegmentLoad& m = minus.loads.zones[k].segments[j];
+        REQUIRE(p.crushing > 0);
+        ratio = std::max(ratio, std::abs(p.friction_h - m.friction_h) / (ice.friction * p.crushing));
+      }
+    if (s0 > 0) CHECK(ratio <= 2e-4 / s0 * (1 + 1e-9));   // 2 (0.1 mm/s) / s0
+    else CHECK(ratio > 1.0);                              // most of 2 mu Fcr
+  }
+}
+
 TEST_CASE("a hull pushed into ice gets forces pushing it back", "[icebreaking][signs]") {
   const Hull hull = test::wedge_hull(deg(60));
   IceProperties ice;

@@ -54,6 +54,16 @@ struct IceProperties {
   /// it instead; hull where h cot phi exceeds it is unaffected.  0 restores
   /// Eq. 3-4 as printed.
   double min_ramp_depth = 0.02;
+  /// Sliding speed below which the friction of Eq. 6-7 grows in proportion
+  /// to the speed instead of having its full magnitude mu_i Fcr, m/s
+  /// (MODEL.md section 12, decision 24).  Coulomb friction's direction is
+  /// undefined at zero sliding speed: with the full magnitude, a contact
+  /// whose sliding velocity passes near zero (a creeping bow, a side at rest
+  /// against the channel wall) switched mu_i Fcr, up to a meganewton, from
+  /// one direction to the opposite between two iterations of Eq. 35, which
+  /// then never converged.  0 restores the full magnitude at every nonzero
+  /// speed.
+  double friction_smoothing_speed = 0.01;
   /// How thickness, strengths and wedge radii vary (MODEL.md section 13);
   /// the default is uniform ice.  The values above are the means.
   IceVariability variability;

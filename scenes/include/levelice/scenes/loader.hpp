@@ -28,7 +28,8 @@
 //   [ice]          density, youngs_modulus, poisson_ratio, crushing_strength,
 //                  flexural_strength, friction, thickness, bending_cf,
 //                  radius_cl, radius_cv, min_opening_angle_deg,
-//                  min_radius_fraction, min_ramp_depth
+//                  min_radius_fraction, min_ramp_depth,
+//                  friction_smoothing_speed
 //   [water]        density, kinematic_viscosity, gravity
 //   [ice_sheet]    node_spacing, edge_distance, edge_angle_deg, half_width,
 //                  forget_distance, forget_tolerance
