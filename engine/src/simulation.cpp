@@ -108,7 +108,7 @@ void ShipSimulation::reevaluate(KinematicState& s) {
 }
 
 void ShipSimulation::advance(const KinematicState& s, const ControlState& c, double h,
-                             Advance& a) const {
+                             Advance& a, const Vec3* predictor) const {
   a.iterations = 0;
   a.converged = true;
   a.residual = 0;
@@ -130,9 +130,10 @@ void ShipSimulation::advance(const KinematicState& s, const ControlState& c, dou
   const StepperOptions& opt = scenario_.stepper;
   // the iteration of the step (newmark.hpp, iterate_force): the first trial
   // with the predictor nu_dot(k+1) = nu_dot(k), the others with M^-1 x
+  const Vec3& a0 = predictor ? *predictor : s.nu_dot;
   const ForceIteration it = iterate_force(
-      mass_ * s.nu_dot, length, opt.tolerance, opt.max_iterations, [&](const Vec3& x, int i) {
-        const KinematicState trial = newmark_advance(s, i == 0 ? s.nu_dot : Vec3(mass_inv_ * x), h);
+      mass_ * a0, length, opt.tolerance, opt.max_iterations, [&](const Vec3& x, int i) {
+        const KinematicState trial = newmark_advance(s, i == 0 ? a0 : Vec3(mass_inv_ * x), h);
         a.forces = assemble_forces(ctx_, trial, c, &a.eval);
         ++profile_.evaluations;
         return a.forces.total;
@@ -208,10 +209,14 @@ ShipSimulation::Advance& ShipSimulation::advance_to_failure(const KinematicState
     // a zone failed within (0, h]: commit at the first failure, not at the end (break_location.hpp)
     FailureBracket bracket{0, h, start_ratio - 1, ratio_of(a->eval) - 1};
     Advance* b = &adv_b_;
+    // each sub-step's first trial: nu_dot(k+1) interpolated between the
+    // step's start and its end (the whole step's converged value)
+    const Vec3 a_start = s.nu_dot, a_end = a->state.nu_dot;
     taken = locate_failure(
         bracket, 1e-3 * opt.dt, 8,
         [&](double f) {
-          advance(s, controls_, f, *b);
+          const Vec3 pred = a_start + (f / h) * (a_end - a_start);
+          advance(s, controls_, f, *b, &pred);
           st.iterations += b->iterations;
           st.converged = st.converged && b->converged;
           return ratio_of(b->eval) - 1;

@@ -164,7 +164,9 @@ class ShipSimulation {
   void accept(Advance& a, const CommitStats& cs, KinematicState& s);
   void finish_step(const KinematicState& s, const StepStats& st);
   /// Advances s by h into `a` (whose buffers are reused): the Newmark iteration.
-  void advance(const KinematicState& s, const ControlState& c, double h, Advance& a) const;
+  /// `predictor`: nu_dot(k+1) of the first trial (nu_dot(k) when null)
+  void advance(const KinematicState& s, const ControlState& c, double h, Advance& a,
+               const Vec3* predictor = nullptr) const;
   void reevaluate(KinematicState& s);
   void check_finite(const KinematicState& s, const ForceBuffers& f) const;
 
