@@ -11,7 +11,8 @@
 namespace levelice {
 namespace {
 
-// The bytes of std::to_chars(p, ..., v) (the shortest round trip), faster
+// The bytes of std::to_chars(p, ..., v) (the shortest round trip; end - p
+// >= 32), faster
 // for the whole numbers below 1e5 that many columns hold (counts, flags,
 // zeros): their shortest form is the integer's digits (with n <= 5 digits
 // the exponent form, at least 5 characters, never is shorter).  A signed
@@ -26,7 +27,7 @@ char* put_number(char* p, char* end, double v) {
     const long i = static_cast<long>(v);
     if (static_cast<double>(i) == v) return std::to_chars(p, end, i).ptr;
   }
-  return std::to_chars(p, end, v).ptr;
+  return write_number(p, v);   // std::to_chars's bytes (validation.hpp)
 }
 
 }  // namespace

@@ -24,6 +24,14 @@ inline constexpr double rad_to_deg(double rad) { return rad * 180.0 / std::numbe
 /// Shortest decimal form that reads back to the same double ("nan", "inf", "-inf").
 std::string format_number(double v);
 
+/// The bytes of std::to_chars(first, first + 32, v) (the shortest round
+/// trip, in fixed or exponent form, whichever is shorter), written from
+/// `first` (32 bytes suffice); returns the end.  Faster for the doubles of
+/// a time series: those in [2^-48, 2^52) are converted here, exactly (the
+/// shortest digits, the nearest to v among them, ties to even), the rest by
+/// std::to_chars.
+char* write_number(char* first, double v);
+
 /// An angle given in rad, in degrees rounded to 1e-9 deg (so that pi/2 shows as 90, not 90.00000000000001).
 double rounded_degrees(double rad);
 /// format_number(rounded_degrees(rad)).
