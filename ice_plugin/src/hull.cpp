@@ -338,9 +338,35 @@ bool Hull::contains(const Vec2& p, ContainsMemo& m) const {
     return false;
   const long c = grid_.cell(p);
   if (c >= 0 && grid_.side[static_cast<std::size_t>(c)] != 0) return grid_.side[static_cast<std::size_t>(c)] == 1;
-  const bool in = contains(p);
+  bool in;
   double d = 0;
-  nearest_segment(p, &d);   // the distance to the waterline
+  if (c < 0) {
+    in = contains(p);
+    nearest_segment(p, &d);   // the distance to the waterline
+  } else {
+    // contains() and nearest_segment(p, &d) in one pass, the same answers:
+    // contains()'s parity over the band; the smallest squared distance over
+    // the cell's candidates is both contains()'s min_d2 and the one that
+    // nearest_segment() takes the root of (the minimum does not depend on
+    // how it is found)
+    bool parity = false;
+    const long nb = static_cast<long>(bands_.size());
+    const long band = std::clamp(static_cast<long>(std::floor((p.y() - band_y0_) / band_h_)), 0L, nb - 1);
+    for (std::uint32_t j : bands_[static_cast<std::size_t>(band)]) {
+      const Vec2& a = segments_[j].a;
+      const Vec2& b = segments_[j].b;
+      if ((a.y() > p.y()) != (b.y() > p.y())) {
+        const double x_cross = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+        if (p.x() < x_cross) parity = !parity;
+      }
+    }
+    double min_d2 = std::numeric_limits<double>::infinity();
+    const std::uint32_t* it = grid_.list.data() + grid_.start[static_cast<std::size_t>(c)];
+    const std::uint32_t* end = grid_.list.data() + grid_.start[static_cast<std::size_t>(c) + 1];
+    for (; it != end; ++it) min_d2 = std::min(min_d2, segment_distance_sq(segments_[*it], p));
+    in = parity && min_d2 > kBoundaryTol * kBoundaryTol;
+    d = std::sqrt(min_d2);
+  }
   const double slack = 1e-9 * (1.0 + radius_ + std::abs(p.x()) + std::abs(p.y()));
   m.p = p;
   m.radius = d - kBoundaryTol - slack;

@@ -103,6 +103,33 @@ TEST_CASE("nearest_segment and contains through memos give the scans' answers al
   }
 }
 
+TEST_CASE("contains through a memo remembers contains() and nearest_segment()'s distance, bit for bit",
+          "[hull][fast]") {
+  // a miss near the waterline searches once for both (issue 20): the memo
+  // it leaves must be the one of contains(p) and nearest_segment(p, &d)
+  for (const Hull& h : {test::tor_viking_like_hull(), concave_hull(), test::wedge_hull(deg(30))}) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> near(-0.3, 0.3), along(0, 1), tiny(-1e-8, 1e-8);
+    long remembered = 0, mismatches = 0;
+    for (int i = 0; i < 40000; ++i) {
+      const HullSegment& s = h.segment(static_cast<std::size_t>(i) % h.size());
+      Vec2 p = s.a + (along(rng) * s.length) * s.t + (i % 3 == 0 ? tiny(rng) : near(rng)) * s.n;
+      if (i % 11 == 5) p = s.a;   // exactly on a node
+      Hull::ContainsMemo m;
+      const bool in = h.contains(p, m);
+      if (in != h.contains(p) || in != h.contains_scan(p)) ++mismatches;
+      if (m.hull == 0) continue;   // answered by the grid: not remembered
+      ++remembered;
+      double d = -1;
+      h.nearest_segment(p, &d);
+      const double slack = 1e-9 * (1.0 + h.radius() + std::abs(p.x()) + std::abs(p.y()));
+      if (m.p != p || m.inside != in || m.radius != d - 1e-9 - slack) ++mismatches;
+    }
+    CHECK(mismatches == 0);
+    CHECK(remembered > 10000);
+  }
+}
+
 TEST_CASE("the hull's query grid gives the scans' answers bit for bit", "[hull][fast]") {
   for (const Hull& h : {test::tor_viking_like_hull(), concave_hull(), test::wedge_hull(deg(30))}) {
     std::mt19937_64 rng(42);
