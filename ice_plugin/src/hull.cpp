@@ -158,6 +158,7 @@ void Hull::build_grid() {
   g.start.assign(cells + 1, 0);
   g.side.assign(cells, 0);
   g.dlo.assign(cells, 0.0f);
+  g.dfar.assign(cells, 0.0f);
   g.tstart.assign(cells + 1, 0);
 
   // Candidates of a cell of half-diagonal r centred at c: a segment nearest
@@ -208,6 +209,16 @@ void Hull::build_grid() {
             float f = static_cast<float>(lo);
             if (static_cast<double>(f) > lo) f = std::nextafter(f, 0.0f);
             g.dlo[c] = f;
+          }
+          // a segment not in the cell's list is farther than this from
+          // every point of the cell: one left out here has d_j(centre) >
+          // fmin + 2 r (so d_j(p) > fmin + r), one left out of the coarse
+          // list has d_j(coarse centre) > dmin + 2 rc (so d_j(p) > dmin + rc)
+          const double far = std::min(fmin + r, dmin + rc) - 1e-6;
+          if (far > 0) {
+            float f = static_cast<float>(far);
+            if (static_cast<double>(f) > far) f = std::nextafter(f, 0.0f);
+            g.dfar[c] = f;
           }
         }
       }
@@ -414,8 +425,8 @@ std::size_t Hull::nearest_segment(const Vec2& p, double* distance) const {
 }
 
 std::size_t Hull::nearest_segment(const Vec2& p, NearestMemo& m) const {
+  if (m.hull == uid_ && (p - m.p).norm() < m.radius) return m.j;
   const long c = grid_.cell(p);
-  if (m.hull == uid_ && m.cell == c && (p - m.p).norm() < m.radius) return m.j;
   // nearest_segment's search (the same candidates in the same order, the
   // same strict comparison), with the second smallest distance besides
   std::size_t best = 0;
@@ -437,7 +448,11 @@ std::size_t Hull::nearest_segment(const Vec2& p, NearestMemo& m) const {
   const double slack = 1e-9 * (1.0 + radius_ + std::abs(p.x()) + std::abs(p.y()));
   m.p = p;
   m.cell = c;
-  m.radius = 0.5 * (std::sqrt(second_d2) - std::sqrt(best_d2)) - slack;
+  // the second nearest of all segments: of the cell's candidates, or one
+  // left out of its list, farther than dfar
+  double second = std::sqrt(second_d2);
+  if (c >= 0) second = std::min(second, static_cast<double>(grid_.dfar[static_cast<std::size_t>(c)]));
+  m.radius = 0.5 * (second - std::sqrt(best_d2)) - slack;
   m.hull = uid_;
   m.j = static_cast<std::uint32_t>(best);
   return best;

@@ -103,6 +103,29 @@ TEST_CASE("nearest_segment and contains through memos give the scans' answers al
   }
 }
 
+TEST_CASE("nearest_segment through a memo along slow walks across the grid's cells near the waterline",
+          "[hull][fast]") {
+  // the memo holds across cells (issue 20): steps of 1 mm to 3 cm, as a
+  // contact node moves between evaluations, from near the waterline
+  for (const Hull& h : {test::tor_viking_like_hull(), concave_hull(), test::wedge_hull(deg(30))}) {
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> off(-0.5, 0.5), unit(-1, 1), len(1e-3, 3e-2);
+    long mismatches = 0, steps = 0;
+    for (int walk = 0; walk < 200; ++walk) {
+      const HullSegment& s = h.segment(static_cast<std::size_t>(walk * 7) % h.size());
+      Vec2 p = s.a + 0.5 * s.length * s.t + off(rng) * s.n;
+      const Vec2 drift(unit(rng), unit(rng));
+      Hull::NearestMemo memo;
+      for (int i = 0; i < 300; ++i, ++steps) {
+        p += len(rng) * (drift + 0.3 * Vec2(unit(rng), unit(rng)));
+        if (h.nearest_segment(p, memo) != h.nearest_scan(p)) ++mismatches;
+      }
+    }
+    CHECK(mismatches == 0);
+    CHECK(steps == 60000);
+  }
+}
+
 TEST_CASE("contains through a memo remembers contains() and nearest_segment()'s distance, bit for bit",
           "[hull][fast]") {
   // a miss near the waterline searches once for both (issue 20): the memo

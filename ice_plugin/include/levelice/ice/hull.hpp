@@ -80,19 +80,21 @@ class Hull {
   /// A remembered answer of nearest_segment (see the overload below).
   struct NearestMemo {
     Vec2 p{0, 0};              ///< the point last searched
-    long cell = -2;            ///< its grid cell (-1: outside the grid)
+    long cell = -2;            ///< its grid cell (-1: outside the grid; for tests)
     double radius = -1;        ///< the answer holds within this distance of p, in the cell
     std::uint64_t hull = 0;    ///< the hull's uid (0: empty memo)
     std::uint32_t j = 0;       ///< the answer at p
   };
   /// nearest_segment(p_B), the same answer, through a memo of an earlier
   /// query (cheap when p_B is near the remembered point: a point that moves
-  /// a little between evaluations).  In one grid cell the answer is the
-  /// argmin over the cell's candidates, whose distances change by at most
-  /// |p_B - p| when the point moves (1-Lipschitz): with the gap g between the
-  /// nearest and the second nearest candidate at p, the answer stays within
-  /// g / 2 (less an allowance for rounding).  Otherwise searched, and the
-  /// memo remembers p_B.
+  /// a little between evaluations).  The answer is the argmin over all
+  /// segments, whose distances change by at most |p_B - p| when the point
+  /// moves (1-Lipschitz): with the gap g between the nearest and the second
+  /// nearest segment at p, the answer stays within g / 2 (less an allowance
+  /// for rounding), in any cell.  The second nearest is bounded below by the
+  /// cell's candidates and, for the segments left out of its list, by the
+  /// grid's bound of their distance.  Otherwise searched, and the memo
+  /// remembers p_B.
   std::size_t nearest_segment(const Vec2& p_B, NearestMemo& memo) const;
   /// Nearest point on the boundary.
   Vec2 closest_boundary_point(const Vec2& p_B) const;
@@ -145,6 +147,7 @@ class Hull {
     std::vector<std::uint8_t> side;     // per cell: 0 near the waterline, 1 surely inside, 2 surely outside
     std::vector<std::uint32_t> tstart, tlist;  // per cell: the segments touching it
     std::vector<float> dlo;             // per cell: a lower bound of the distance to the waterline
+    std::vector<float> dfar;            // per cell: a lower bound of the distance to the segments not in its list
     long cell(const Vec2& p) const {    // -1 outside the grid
       const double fx = (p.x() - x0) / h, fy = (p.y() - y0) / h;
       if (!(fx >= 0 && fy >= 0 && fx < static_cast<double>(nx) && fy < static_cast<double>(ny))) return -1;
