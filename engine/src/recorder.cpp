@@ -84,15 +84,18 @@ void TimeSeriesWriter::values(const ShipSimulation& sim, double* out) {
 void TimeSeriesWriter::row(const ShipSimulation& sim) {
   double vals[kColumns];
   values(sim, vals);
-  // format_number's digits, written straight into the line (no string per number)
-  line_.clear();
-  char buf[32];
+  // format_number's digits, written straight into the line's buffer (32
+  // bytes a number and its comma suffice; sized once)
+  constexpr std::size_t kRoom = 33;
+  if (line_.size() < kRoom * std::size(vals) + 1) line_.resize(kRoom * std::size(vals) + 1);
+  char* const begin = line_.data();
+  char* p = begin;
   for (std::size_t i = 0; i < std::size(vals); ++i) {
-    if (i) line_ += ',';
-    line_.append(buf, put_number(buf, buf + sizeof buf, vals[i]));
+    if (i) *p++ = ',';
+    p = put_number(p, p + 32, vals[i]);
   }
-  line_ += '\n';
-  out_ << line_;
+  *p++ = '\n';
+  out_.write(begin, p - begin);
 }
 
 void BatchMeans::add(double x) {
