@@ -11,7 +11,8 @@
 namespace levelice {
 namespace {
 
-// The bytes of std::to_chars(p, ..., v) (the shortest round trip), faster
+// The bytes of std::to_chars(p, ..., v) (the shortest round trip; end - p
+// >= 32), faster
 // for the whole numbers below 1e5 that many columns hold (counts, flags,
 // zeros): their shortest form is the integer's digits (with n <= 5 digits
 // the exponent form, at least 5 characters, never is shorter).  A signed
@@ -26,7 +27,7 @@ char* put_number(char* p, char* end, double v) {
     const long i = static_cast<long>(v);
     if (static_cast<double>(i) == v) return std::to_chars(p, end, i).ptr;
   }
-  return std::to_chars(p, end, v).ptr;
+  return write_number(p, v);   // std::to_chars's bytes (validation.hpp)
 }
 
 }  // namespace
@@ -83,15 +84,18 @@ void TimeSeriesWriter::values(const ShipSimulation& sim, double* out) {
 void TimeSeriesWriter::row(const ShipSimulation& sim) {
   double vals[kColumns];
   values(sim, vals);
-  // format_number's digits, written straight into the line (no string per number)
-  line_.clear();
-  char buf[32];
+  // format_number's digits, written straight into the line's buffer (32
+  // bytes a number and its comma suffice; sized once)
+  constexpr std::size_t kRoom = 33;
+  if (line_.size() < kRoom * std::size(vals) + 1) line_.resize(kRoom * std::size(vals) + 1);
+  char* const begin = line_.data();
+  char* p = begin;
   for (std::size_t i = 0; i < std::size(vals); ++i) {
-    if (i) line_ += ',';
-    line_.append(buf, put_number(buf, buf + sizeof buf, vals[i]));
+    if (i) *p++ = ',';
+    p = put_number(p, p + 32, vals[i]);
   }
-  line_ += '\n';
-  out_ << line_;
+  *p++ = '\n';
+  out_.write(begin, p - begin);
 }
 
 void BatchMeans::add(double x) {

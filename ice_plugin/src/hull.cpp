@@ -158,6 +158,7 @@ void Hull::build_grid() {
   g.start.assign(cells + 1, 0);
   g.side.assign(cells, 0);
   g.dlo.assign(cells, 0.0f);
+  g.dfar.assign(cells, 0.0f);
   g.tstart.assign(cells + 1, 0);
 
   // Candidates of a cell of half-diagonal r centred at c: a segment nearest
@@ -208,6 +209,16 @@ void Hull::build_grid() {
             float f = static_cast<float>(lo);
             if (static_cast<double>(f) > lo) f = std::nextafter(f, 0.0f);
             g.dlo[c] = f;
+          }
+          // a segment not in the cell's list is farther than this from
+          // every point of the cell: one left out here has d_j(centre) >
+          // fmin + 2 r (so d_j(p) > fmin + r), one left out of the coarse
+          // list has d_j(coarse centre) > dmin + 2 rc (so d_j(p) > dmin + rc)
+          const double far = std::min(fmin + r, dmin + rc) - 1e-6;
+          if (far > 0) {
+            float f = static_cast<float>(far);
+            if (static_cast<double>(f) > far) f = std::nextafter(f, 0.0f);
+            g.dfar[c] = f;
           }
         }
       }
@@ -338,9 +349,35 @@ bool Hull::contains(const Vec2& p, ContainsMemo& m) const {
     return false;
   const long c = grid_.cell(p);
   if (c >= 0 && grid_.side[static_cast<std::size_t>(c)] != 0) return grid_.side[static_cast<std::size_t>(c)] == 1;
-  const bool in = contains(p);
+  bool in;
   double d = 0;
-  nearest_segment(p, &d);   // the distance to the waterline
+  if (c < 0) {
+    in = contains(p);
+    nearest_segment(p, &d);   // the distance to the waterline
+  } else {
+    // contains() and nearest_segment(p, &d) in one pass, the same answers:
+    // contains()'s parity over the band; the smallest squared distance over
+    // the cell's candidates is both contains()'s min_d2 and the one that
+    // nearest_segment() takes the root of (the minimum does not depend on
+    // how it is found)
+    bool parity = false;
+    const long nb = static_cast<long>(bands_.size());
+    const long band = std::clamp(static_cast<long>(std::floor((p.y() - band_y0_) / band_h_)), 0L, nb - 1);
+    for (std::uint32_t j : bands_[static_cast<std::size_t>(band)]) {
+      const Vec2& a = segments_[j].a;
+      const Vec2& b = segments_[j].b;
+      if ((a.y() > p.y()) != (b.y() > p.y())) {
+        const double x_cross = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+        if (p.x() < x_cross) parity = !parity;
+      }
+    }
+    double min_d2 = std::numeric_limits<double>::infinity();
+    const std::uint32_t* it = grid_.list.data() + grid_.start[static_cast<std::size_t>(c)];
+    const std::uint32_t* end = grid_.list.data() + grid_.start[static_cast<std::size_t>(c) + 1];
+    for (; it != end; ++it) min_d2 = std::min(min_d2, segment_distance_sq(segments_[*it], p));
+    in = parity && min_d2 > kBoundaryTol * kBoundaryTol;
+    d = std::sqrt(min_d2);
+  }
   const double slack = 1e-9 * (1.0 + radius_ + std::abs(p.x()) + std::abs(p.y()));
   m.p = p;
   m.radius = d - kBoundaryTol - slack;
@@ -388,8 +425,8 @@ std::size_t Hull::nearest_segment(const Vec2& p, double* distance) const {
 }
 
 std::size_t Hull::nearest_segment(const Vec2& p, NearestMemo& m) const {
+  if (m.hull == uid_ && (p - m.p).norm() < m.radius) return m.j;
   const long c = grid_.cell(p);
-  if (m.hull == uid_ && m.cell == c && (p - m.p).norm() < m.radius) return m.j;
   // nearest_segment's search (the same candidates in the same order, the
   // same strict comparison), with the second smallest distance besides
   std::size_t best = 0;
@@ -411,7 +448,11 @@ std::size_t Hull::nearest_segment(const Vec2& p, NearestMemo& m) const {
   const double slack = 1e-9 * (1.0 + radius_ + std::abs(p.x()) + std::abs(p.y()));
   m.p = p;
   m.cell = c;
-  m.radius = 0.5 * (std::sqrt(second_d2) - std::sqrt(best_d2)) - slack;
+  // the second nearest of all segments: of the cell's candidates, or one
+  // left out of its list, farther than dfar
+  double second = std::sqrt(second_d2);
+  if (c >= 0) second = std::min(second, static_cast<double>(grid_.dfar[static_cast<std::size_t>(c)]));
+  m.radius = 0.5 * (second - std::sqrt(best_d2)) - slack;
   m.hull = uid_;
   m.j = static_cast<std::uint32_t>(best);
   return best;
