@@ -39,6 +39,42 @@ std::string find_on_path(const std::string& program) {
   return "";
 }
 
+void rgba_to_yuv420p(const Image& frame, std::vector<std::uint8_t>& out) {
+  // BT.601, limited range (Y 16-235, U and V 16-240), as ffmpeg converts RGB
+  // for yuv420p by default, in the usual 8-bit weights (Y = 16 + (66 R +
+  // 129 G + 25 B) / 256, ...: 16-bit sums, which the compiler vectorises);
+  // chroma from the mean of each 2x2 block.
+  const std::size_t w = static_cast<std::size_t>(frame.width), h = static_cast<std::size_t>(frame.height);
+  const std::size_t cw = w / 2, ch = h / 2;
+  out.resize(w * h + 2 * cw * ch);
+  std::uint8_t* const Y = out.data();
+  std::uint8_t* const U = Y + w * h;
+  std::uint8_t* const V = U + cw * ch;
+  const std::uint8_t* const src = frame.rgba.data();
+  for (std::size_t y = 0; y < h; ++y) {
+    const std::uint8_t* p = src + 4 * w * y;
+    std::uint8_t* q = Y + w * y;
+    for (std::size_t x = 0; x < w; ++x) {
+      const std::uint16_t s = static_cast<std::uint16_t>(66 * p[4 * x] + 129 * p[4 * x + 1] + 25 * p[4 * x + 2] + 128);
+      q[x] = static_cast<std::uint8_t>((s >> 8) + 16);
+    }
+  }
+  for (std::size_t y = 0; y < ch; ++y) {
+    const std::uint8_t* a = src + 4 * w * (2 * y);
+    const std::uint8_t* b = a + 4 * w;
+    std::uint8_t* u = U + cw * y;
+    std::uint8_t* v = V + cw * y;
+    for (std::size_t x = 0; x < cw; ++x) {
+      const std::size_t i = 8 * x;
+      const std::int16_t R = static_cast<std::int16_t>((a[i] + a[i + 4] + b[i] + b[i + 4] + 2) >> 2);
+      const std::int16_t G = static_cast<std::int16_t>((a[i + 1] + a[i + 5] + b[i + 1] + b[i + 5] + 2) >> 2);
+      const std::int16_t B = static_cast<std::int16_t>((a[i + 2] + a[i + 6] + b[i + 2] + b[i + 6] + 2) >> 2);
+      u[x] = static_cast<std::uint8_t>(((-38 * R - 74 * G + 112 * B + 128) >> 8) + 128);
+      v[x] = static_cast<std::uint8_t>(((112 * R - 94 * G - 18 * B + 128) >> 8) + 128);
+    }
+  }
+}
+
 VideoEncoder::VideoEncoder(const std::string& path, int width, int height, int fps, int crf,
                            const std::string& preset)
     : path_(path), tmp_(path + ".partial"), log_(path + ".ffmpeg.log"), width_(width), height_(height) {
@@ -47,8 +83,12 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, int f
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   const std::string rate = std::to_string(fps);
   const std::string q = std::to_string(crf);
+  // even sizes: the frames go as yuv420p, converted here (a third of the
+  // bytes through the pipe, and cheaper than ffmpeg's own conversion);
+  // odd ones as RGBA, which ffmpeg refuses for yuv420p with its own message
+  yuv_ = width % 2 == 0 && height % 2 == 0;
   std::vector<std::string> args = {ffmpeg, "-nostdin", "-y", "-loglevel", "error",
-                                   "-f", "rawvideo", "-pix_fmt", "rgba", "-s", size, "-r", rate, "-i", "-",
+                                   "-f", "rawvideo", "-pix_fmt", yuv_ ? "yuv420p" : "rgba", "-s", size, "-r", rate, "-i", "-",
                                    "-c:v", "libx264", "-preset", preset, "-crf", q, "-pix_fmt", "yuv420p",
                                    "-movflags", "+faststart", "-f", "mp4", tmp_};
   std::vector<char*> argv;
@@ -135,7 +175,10 @@ void VideoEncoder::write(const Image& frame) {
     buf = std::move(spare_.back());
     spare_.pop_back();
   }
-  buf.assign(frame.rgba.begin(), frame.rgba.end());
+  lock.unlock();
+  if (yuv_) rgba_to_yuv420p(frame, buf);
+  else buf.assign(frame.rgba.begin(), frame.rgba.end());
+  lock.lock();
   queue_.push_back(std::move(buf));
   ++frames_;
   lock.unlock();

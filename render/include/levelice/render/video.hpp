@@ -25,6 +25,10 @@ class FrameSink {
   virtual long frames() const = 0;
 };
 
+/// `frame` as planar yuv420p (BT.601, limited range, the chroma of each 2x2
+/// block its mean) into `out`; even width and height.
+void rgba_to_yuv420p(const Image& frame, std::vector<std::uint8_t>& out);
+
 /// Full path of `program` found on $PATH, or empty.
 std::string find_on_path(const std::string& program);
 
@@ -55,6 +59,7 @@ class VideoEncoder : public FrameSink {
   std::condition_variable cv_;
   std::deque<std::vector<std::uint8_t>> queue_;
   std::vector<std::vector<std::uint8_t>> spare_;
+  bool yuv_ = false;   ///< frames piped as yuv420p (even sizes), else RGBA
   bool closing_ = false;
   bool write_failed_ = false;
   std::thread writer_;
