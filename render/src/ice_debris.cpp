@@ -41,6 +41,29 @@ Mesh slab_mesh(const std::vector<Vec2>& outline, double h, std::size_t* top_vert
   return m;
 }
 
+double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double u = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (p - (a + u * ab)).norm();
+}
+
+// the far level of detail of a shape's top (PieceShape::coarse_top)
+void coarse_top(PieceShape& s, double h) {
+  const std::vector<Vec2> c = simplify_closed(s.outline, 0.05, 4);
+  double err = 0;
+  for (const Vec2& p : s.outline) {
+    double d = 1e300;
+    for (std::size_t i = 0, n = c.size(); i < n; ++i) d = std::min(d, segment_distance(p, c[i], c[(i + 1) % n]));
+    err = std::max(err, d);
+  }
+  s.coarse_error = err;
+  for (const auto& t : triangulate(c)) {
+    const Vec2 &a = c[t[0]], &b = c[t[1]], &e = c[t[2]];
+    s.coarse_top.add_triangle(V3(a.x(), a.y(), h / 2), V3(b.x(), b.y(), h / 2), V3(e.x(), e.y(), h / 2), kPieceTop);
+  }
+}
+
 }  // namespace
 
 double ice_freeboard(const IceProperties& ice, const WaterProperties& water) {
@@ -77,6 +100,7 @@ void IceDebris::add(std::span<const BreakEvent> breaks) {
     s.outline = simplify_closed(poly, opt_.outline_tolerance, opt_.max_outline);
     for (const Vec2& p : s.outline) s.radius = std::max(s.radius, p.norm());
     s.mesh = slab_mesh(s.outline, thickness_, &s.top_vertices, &s.bottom_vertices);
+    coarse_top(s, thickness_);
     Piece piece;
     piece.shape = static_cast<std::uint32_t>(shapes_.size());
     piece.born = b.time;

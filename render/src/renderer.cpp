@@ -24,6 +24,9 @@ const Rgba kTrack{255, 214, 0, 255};
 const Rgba kCircle{255, 80, 200, 255};
 const Rgba kIceWall{160, 204, 220, 255};
 const float kWaterColour[3] = {0.13f, 0.27f, 0.35f};   // open water as seen from above, with some sky in it
+// a far floe's top is the coarse one (PieceShape::coarse_top) when the
+// outline differs from it by less than this many pixels
+constexpr double kCoarsePx = 2.0;
 
 }  // namespace
 
@@ -75,6 +78,7 @@ Renderer::Renderer(const ShipModel& ship, RenderOptions opt) : opt_(std::move(op
   }
 
   I.solid = link(kLitVertex, kSolidFragment);
+  I.vlit = link(kVertexLitVertex, kFlatFragment);
   I.ice = link(kLitVertex, kIceFragment);
   I.flat = link(kLitVertex, kFlatFragment);
   I.overlay = link(kOverlayVertex, kOverlayFragment);
@@ -137,7 +141,7 @@ Renderer::~Renderer() {
     if (I.ov_vbo) glDeleteBuffers(1, &I.ov_vbo);
     if (I.ov_vao) glDeleteVertexArrays(1, &I.ov_vao);
     if (I.font_tex) glDeleteTextures(1, &I.font_tex);
-    for (GLuint p : {I.solid, I.ice, I.flat}) glDeleteProgram(p);
+    for (GLuint p : {I.solid, I.vlit, I.ice, I.flat}) glDeleteProgram(p);
     glDeleteProgram(I.overlay);
     glDeleteProgram(I.overlay_solid);
     if (I.occ_rb) glDeleteRenderbuffers(1, &I.occ_rb);
@@ -243,6 +247,7 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
       d.insert(d.end(), {v0, v1, v2, v0, v2, v3});
     }
   }
+  std::vector<Vertex> tops;
   if (s.debris) {
     const auto& pieces = s.debris->pieces();
     const auto& shapes = s.debris->shapes();
@@ -270,14 +275,18 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
       }
       const Eigen::Matrix3f R = p.rotation().cast<float>();
       const V3f t(float(p.centre_E.x() - o.x()), float(p.centre_E.y() - o.y()), float(p.z));
-      const std::size_t piece_first = d.size();
-      const auto emit = [&](const Vertex& v) {
+      // (both buffers hold whole triangles between pieces)
+      const auto emit_to = [&](std::vector<Vertex>& out, const Vertex& v) {
         const V3f q = R * V3f(v.p[0], v.p[1], v.p[2]) + t;
         const V3f n = R * V3f(v.n[0], v.n[1], v.n[2]);
-        d.push_back(Vertex{{q.x(), q.y(), q.z()}, {n.x(), n.y(), n.z()}, {v.c[0], v.c[1], v.c[2], v.c[3]}});
-        if ((d.size() - piece_first) % 3 == 0 && back_facing(d[d.size() - 3], d[d.size() - 2], d[d.size() - 1]))
-          d.resize(d.size() - 3);   // GL would cull it (the margin leaves the nearly edge-on to GL)
+        out.push_back(Vertex{{q.x(), q.y(), q.z()}, {n.x(), n.y(), n.z()}, {v.c[0], v.c[1], v.c[2], v.c[3]}});
+        if (out.size() % 3 == 0 && back_facing(out[out.size() - 3], out[out.size() - 2], out[out.size() - 1]))
+          out.resize(out.size() - 3);   // GL would cull it (the margin leaves the nearly edge-on to GL)
       };
+      const auto emit = [&](const Vertex& v) { emit_to(d, v); };
+      // a floating piece's top is lit per vertex (drawn after the rest)
+      std::vector<Vertex>& top_out = flat ? tops : d;
+      const auto emit_top = [&](const Vertex& v) { emit_to(top_out, v); };
       // layout: top, sides, bottom (PieceShape).  The top twice: in the
       // outline colour at full size, then tinted, drawn in a little from the
       // edge and a centimetre higher, so each floe has a dark rim; a new
@@ -300,10 +309,19 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
         const Rgba mean{static_cast<std::uint8_t>(std::lround(kFloeRim[0] + a * (tint[0] - kFloeRim[0]))),
                         static_cast<std::uint8_t>(std::lround(kFloeRim[1] + a * (tint[1] - kFloeRim[1]))),
                         static_cast<std::uint8_t>(std::lround(kFloeRim[2] + a * (tint[2] - kFloeRim[2]))), 255};
-        for (std::size_t k = 0; k < shape.top_vertices; ++k) {
-          Vertex v = shape.mesh.vertices[k];
+        // farther still, where the outline cut to four vertices is within
+        // kCoarsePx of the full one on the screen (at most: the view's
+        // foreshortening shrinks it further), that top: two triangles, which
+        // llvmpipe pays for by the 4x4 blocks they cross, not by their area
+        const double dist = std::max(1e-3, double((t - eye_rel).norm()));
+        const bool coarse = count == shape.top_vertices && !shape.coarse_top.vertices.empty() &&
+                            shape.coarse_error * px_per_rad < kCoarsePx * dist;
+        const std::vector<Vertex>& top_mesh = coarse ? shape.coarse_top.vertices : shape.mesh.vertices;
+        const std::size_t top_n = coarse ? top_mesh.size() : shape.top_vertices;
+        for (std::size_t k = 0; k < top_n; ++k) {
+          Vertex v = top_mesh[k];
           std::copy(mean.begin(), mean.end(), v.c);
-          emit(v);
+          emit_top(v);
         }
         for (std::size_t k = shape.top_vertices; k < count; ++k) emit(shape.mesh.vertices[k]);
         continue;
@@ -311,7 +329,7 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
       for (std::size_t k = 0; k < shape.top_vertices; ++k) {
         Vertex v = shape.mesh.vertices[k];
         std::copy(kFloeRim.begin(), kFloeRim.end(), v.c);
-        emit(v);
+        emit_top(v);
       }
       for (std::size_t k = 0; k < shape.top_vertices; ++k) {
         Vertex v = shape.mesh.vertices[k];
@@ -319,7 +337,7 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
         v.p[1] *= inset;
         v.p[2] += 0.012f;
         std::copy(tint.begin(), tint.end(), v.c);
-        emit(v);
+        emit_top(v);
       }
       for (std::size_t k = shape.top_vertices; k < count; ++k) emit(shape.mesh.vertices[k]);
     }
@@ -335,6 +353,8 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
       d.push_back(Vertex{{q.x(), q.y(), q.z()}, {n.x(), n.y(), n.z()}, {v.c[0], v.c[1], v.c[2], v.c[3]}});
     }
   }
+  const GLint vlit_first = static_cast<GLint>(d.size());
+  d.insert(d.end(), tops.begin(), tops.end());
   const GLint solid_count = static_cast<GLint>(d.size());
   if (s.has_ice && s.channel.size() >= 3 && !s.track.empty()) {
     // The channel's stencil triangles (pivot, c_i, c_i+1): any pivot gives
@@ -399,6 +419,7 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
   }
   DynamicParts parts;
   parts.solid_count = solid_count;
+  parts.vlit_first = vlit_first;
   parts.fan_count = fan_count;
   parts.top_first = solid_count + fan_count;
   const std::size_t n_top = s.has_ice ? 6 : 0;
@@ -636,7 +657,11 @@ void Renderer::Impl::draw_scene(const RenderScene& s, const FrameView& v, const 
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(d.size() * sizeof(Vertex)), d.data(), GL_STREAM_DRAW);
   // walls and pieces
   use(I.solid, identity);
-  if (solid_count > 0) glDrawArrays(GL_TRIANGLES, 0, solid_count);
+  if (parts.vlit_first > 0) glDrawArrays(GL_TRIANGLES, 0, parts.vlit_first);
+  if (solid_count > parts.vlit_first) {
+    use(I.vlit, identity);
+    glDrawArrays(GL_TRIANGLES, parts.vlit_first, solid_count - parts.vlit_first);
+  }
   glDisable(GL_CULL_FACE);
   glEnable(GL_STENCIL_TEST);
   if (s.has_ice) {

@@ -46,6 +46,7 @@ Vertex vtx(float x, float y, float z, float nx, float ny, float nz, const Rgba& 
 
 // the GLSL sources (shaders.cpp)
 extern const char* const kLitVertex;
+extern const char* const kVertexLitVertex;
 extern const char* const kSolidFragment;
 extern const char* const kIceFragment;
 extern const char* const kFlatFragment;
@@ -68,6 +69,7 @@ struct FrameView {
 /// Where each part of the dynamic vertex buffer starts and how long it is.
 struct DynamicParts {
   GLint solid_count = 0;   ///< ice walls, pieces, solids (lit)
+  GLint vlit_first = 0;    ///< the last of them from here: floating pieces' tops, lit per vertex
   GLint fan_count = 0;     ///< the channel's stencil triangles
   GLint top_first = 0;     ///< the intact ice's top quad (6 vertices)
   GLint thick_first = 0;   ///< varying ice: the shaded grid over the ice top (unlit)
@@ -124,7 +126,7 @@ struct Renderer::Impl {
   std::vector<std::uint8_t> osmesa_buffer;
   GLuint fbo = 0, colour_rb = 0, depth_rb = 0;
   GLuint resolve_fbo = 0, resolve_rb = 0;
-  GLuint solid = 0, ice = 0, flat = 0, overlay = 0, overlay_solid = 0;
+  GLuint solid = 0, vlit = 0, ice = 0, flat = 0, overlay = 0, overlay_solid = 0;
   GLuint ship_vao = 0, ship_vbo = 0, dyn_vao = 0, dyn_vbo = 0, ov_vao = 0, ov_vbo = 0;
   GLuint font_tex = 0;
   GLsizei ship_vertices = 0;

@@ -21,6 +21,47 @@ void main() {
 }
 )";
 
+// The same light as kSolidFragment's, worked out per vertex (with
+// kFlatFragment): for the tops of floating pieces, flat and above water, on
+// which only the highlight and the haze vary, by far under a level across a
+// piece; their fragments then only pass the colour on (2 % of the bow
+// camera's instructions: llvmpipe's cost of a far piece is mostly its
+// rasterization, by the 4x4 blocks its thin triangles cross).
+const char* const kVertexLitVertex = R"(#version 450 core
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_nrm;
+layout(location = 2) in vec4 a_col;
+uniform mat4 u_model;
+uniform mat4 u_viewproj;
+uniform vec3 u_eye;
+uniform vec3 u_view_dir;
+uniform float u_persp;
+uniform vec3 u_sun;
+uniform vec3 u_sky;
+uniform float u_fog;
+uniform vec3 u_water;
+out vec4 v_col;
+void main() {
+  vec4 w = u_model * vec4(a_pos, 1.0);
+  vec3 p = w.xyz;
+  vec3 V = normalize(mix(-u_view_dir, u_eye - p, u_persp));
+  vec3 n = normalize(mat3(u_model) * a_nrm);
+  n = dot(n, V) < 0.0 ? -n : n;
+  float diff = max(dot(n, u_sun), 0.0);
+  vec3 ambient = mix(vec3(0.40, 0.41, 0.44), vec3(0.66, 0.72, 0.80), 0.5 + 0.5 * n.z);
+  float h = max(dot(n, normalize(u_sun + V)), 0.0);
+  h *= h; h *= h; h *= h; h *= h; h *= h;   // ^32
+  vec3 col = a_col.rgb * (0.62 * ambient + 0.62 * diff * vec3(1.0, 0.97, 0.92)) + vec3(0.10 * h);
+  float a = max(-p.z, 0.0) * 0.4;
+  float under = p.z < 0.0 ? 0.5 + 0.42 * (1.0 - 1.0 / (1.0 + a + 0.5 * a * a)) : 0.0;
+  col = mix(col, u_water, under);
+  vec3 d = u_eye - p;
+  float q = 1.0 + dot(d, d) * u_fog;
+  v_col = vec4(mix(u_sky, col, 1.0 / (q * q)), 1.0);
+  gl_Position = u_viewproj * w;
+}
+)";
+
 // One specialised fragment program per kind of surface: llvmpipe runs every
 // line of a shader on every fragment (a branch on a uniform does not skip
 // the untaken side), so a shared "mode" shader costs the sum of all modes.

@@ -76,6 +76,12 @@ struct PieceShape {
   double radius = 0;              ///< of the circle about the centroid holding it, m
   Mesh mesh;
   std::size_t top_vertices = 0, bottom_vertices = 0;
+  /// The top alone from the outline cut to at most 4 vertices (two
+  /// triangles instead of up to ten), for a piece so far off that the
+  /// difference is under a pixel: `coarse_error` (m) is how far the outline's
+  /// vertices lie from the coarse one.
+  Mesh coarse_top;
+  double coarse_error = 0;
 };
 
 struct Piece {
