@@ -10,21 +10,33 @@ namespace levelice::render {
 
 using detail::OverlayVertex;
 
-void Renderer::Impl::rect(float x0, float y0, float x1, float y1, const Rgba& c) {
-  const OverlayVertex a{x0, y0, -1, -1, {c[0], c[1], c[2], c[3]}}, b{x1, y0, -1, -1, {c[0], c[1], c[2], c[3]}},
-      d{x1, y1, -1, -1, {c[0], c[1], c[2], c[3]}}, e{x0, y1, -1, -1, {c[0], c[1], c[2], c[3]}};
+// The overlay is drawn without multisampling (after the resolve): a plain
+// quad is drawn a pixel larger all round and carries each corner's offset
+// from its middle and its half sides, from which the shader works out how
+// much of each pixel it covers (kOverlaySolidFragment).
+// A line's ends are not softened (hard along it: the segments of a polyline
+// meet without a gap).
+void Renderer::Impl::quad(float cx, float cy, float tx, float ty, float hx, float hy, const Rgba& c, bool soft_ends) {
+  // (tx, ty): unit vector along the first side; the second is across it
+  const float ex = soft_ends ? hx + 1.0f : hx, ey = hy + 1.0f;
+  const float shader_hx = soft_ends ? hx : 1e6f;
+  auto corner = [&](float su, float sv) {
+    const float u = su * ex, v = sv * ey;
+    return OverlayVertex{cx + u * tx - v * ty, cy + u * ty + v * tx, u, v, shader_hx, hy, {c[0], c[1], c[2], c[3]}};
+  };
+  const OverlayVertex a = corner(-1, -1), b = corner(1, -1), d = corner(1, 1), e = corner(-1, 1);
   ov.insert(ov.end(), {a, b, d, a, d, e});
+}
+
+void Renderer::Impl::rect(float x0, float y0, float x1, float y1, const Rgba& c) {
+  quad(0.5f * (x0 + x1), 0.5f * (y0 + y1), 1.0f, 0.0f, 0.5f * std::abs(x1 - x0), 0.5f * std::abs(y1 - y0), c, true);
 }
 
 void Renderer::Impl::line(float x0, float y0, float x1, float y1, float width, const Rgba& c) {
   const float dx = x1 - x0, dy = y1 - y0;
   const float len = std::sqrt(dx * dx + dy * dy);
   if (len <= 0) return;
-  const float nx = -dy / len * width / 2, ny = dx / len * width / 2;
-  const OverlayVertex a{x0 + nx, y0 + ny, -1, -1, {c[0], c[1], c[2], c[3]}},
-      b{x1 + nx, y1 + ny, -1, -1, {c[0], c[1], c[2], c[3]}}, d{x1 - nx, y1 - ny, -1, -1, {c[0], c[1], c[2], c[3]}},
-      e{x0 - nx, y0 - ny, -1, -1, {c[0], c[1], c[2], c[3]}};
-  ov.insert(ov.end(), {a, b, d, a, d, e});
+  quad(0.5f * (x0 + x1), 0.5f * (y0 + y1), dx / len, dy / len, 0.5f * len, 0.5f * width, c, false);
 }
 
 // digits and the figure space all advance as far as '0' (tabular figures)
@@ -53,8 +65,9 @@ void Renderer::Impl::text(const std::string& s, float x, float y, const Rgba& c)
       const float x1 = x0 + static_cast<float>(g.w), y1 = y0 + static_cast<float>(g.h);
       const float u0 = static_cast<float>(g.x) * iw, v0 = static_cast<float>(g.y) * ih;
       const float u1 = static_cast<float>(g.x + g.w) * iw, v1 = static_cast<float>(g.y + g.h) * ih;
-      const OverlayVertex a{x0, y0, u0, v0, {c[0], c[1], c[2], c[3]}}, b{x1, y0, u1, v0, {c[0], c[1], c[2], c[3]}},
-          d{x1, y1, u1, v1, {c[0], c[1], c[2], c[3]}}, e{x0, y1, u0, v1, {c[0], c[1], c[2], c[3]}};
+      const OverlayVertex a{x0, y0, u0, v0, -1, -1, {c[0], c[1], c[2], c[3]}},
+          b{x1, y0, u1, v0, -1, -1, {c[0], c[1], c[2], c[3]}}, d{x1, y1, u1, v1, -1, -1, {c[0], c[1], c[2], c[3]}},
+          e{x0, y1, u0, v1, -1, -1, {c[0], c[1], c[2], c[3]}};
       ov.insert(ov.end(), {a, b, d, a, d, e});
     }
     pen += static_cast<float>(advance);
@@ -129,8 +142,9 @@ void Renderer::Impl::plot(const PlotSeries& p, float px0, float py0, float px1, 
   }
   for (int c = 0; c < columns; ++c) {
     if (lo[static_cast<std::size_t>(c)] > hi[static_cast<std::size_t>(c)]) continue;
-    const float x0 = ax0 + static_cast<float>(c) * col_w;
-    rect(x0, Y(hi[static_cast<std::size_t>(c)]) - 0.5f * lw, x0 + col_w, Y(lo[static_cast<std::size_t>(c)]) + 0.5f * lw, trace);
+    // on whole pixels across, so that neighbouring bars leave no seam
+    const float x0 = std::round(ax0 + static_cast<float>(c) * col_w), x1 = std::round(ax0 + static_cast<float>(c + 1) * col_w);
+    rect(x0, Y(hi[static_cast<std::size_t>(c)]) - 0.5f * lw, x1, Y(lo[static_cast<std::size_t>(c)]) + 0.5f * lw, trace);
   }
   // the references: dashed lines, labelled at the right
   const Rgba ref_col[2] = {{120, 220, 255, 255}, {140, 255, 140, 255}};

@@ -123,6 +123,8 @@ Renderer::Renderer(const ShipModel& ship, RenderOptions opt) : opt_(std::move(op
     glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex), reinterpret_cast<void*>(offsetof(OverlayVertex, u)));
     glEnableVertexAttribArray(2);
     glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(OverlayVertex), reinterpret_cast<void*>(offsetof(OverlayVertex, c)));
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex), reinterpret_cast<void*>(offsetof(OverlayVertex, hx)));
   }
   glBindVertexArray(0);
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
@@ -732,13 +734,13 @@ void Renderer::Impl::draw_overlay(const RenderScene& s, int w, int h) {
   glBindVertexArray(I.ov_vao);
   glBindBuffer(GL_ARRAY_BUFFER, I.ov_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(I.ov.size() * sizeof(OverlayVertex)), I.ov.data(), GL_STREAM_DRAW);
-  // in the order built (blending), in runs of glyphs (u >= 0) and of plain quads
+  // in the order built (blending), in runs of glyphs (hx < 0) and of plain quads
   const std::size_t n = I.ov.size();
   GLuint current = 0;
   for (std::size_t first = 0; first < n;) {
-    const bool glyph = I.ov[first].u >= 0;
+    const bool glyph = I.ov[first].hx < 0;
     std::size_t end = first;
-    while (end < n && (I.ov[end].u >= 0) == glyph) end += 3;   // whole triangles
+    while (end < n && (I.ov[end].hx < 0) == glyph) end += 3;   // whole triangles
     end = std::min(end, n);
     const GLuint prog = glyph ? I.overlay : I.overlay_solid;
     if (prog != current) glUseProgram(prog);
@@ -748,18 +750,23 @@ void Renderer::Impl::draw_overlay(const RenderScene& s, int w, int h) {
   }
 }
 
-/// Resolves the multisampled frame and reads it into `image`.
+/// Resolves the multisampled frame; later drawing (the overlay) goes to the
+/// resolved one.
+void Renderer::Impl::resolve(const RenderOptions& opt) {
+  Impl& I = *this;
+  if (opt.samples <= 0) return;
+  const int w = opt.width, h = opt.height;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, I.fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, I.resolve_fbo);
+  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, I.resolve_fbo);
+}
+
+/// Reads the (resolved) frame into `image`.
 void Renderer::Impl::read_back(const RenderOptions& opt, Image& image) {
   Impl& I = *this;
   const int w = opt.width, h = opt.height;
-  GLuint read_fbo = I.fbo;
-  if (opt.samples > 0) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, I.fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, I.resolve_fbo);
-    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    read_fbo = I.resolve_fbo;
-  }
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, read_fbo);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, opt.samples > 0 ? I.resolve_fbo : I.fbo);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
@@ -802,10 +809,14 @@ const Image& Renderer::draw(const RenderScene& s) {
   glDisable(GL_SCISSOR_TEST);
   glViewport(0, 0, opt_.width, opt_.height);
   last_triangles_ = I.triangles;
+  // the overlay after the resolve, one sample a pixel: its panels are
+  // pixel-aligned, its glyphs carry their own coverage and its lines work
+  // theirs out (with multisampling it was a tenth of the split layout's cost)
+  I.resolve(opt_);
   if (opt_.overlay && I.font) I.draw_overlay(s, opt_.width, opt_.height);   // text and plots
   glDisable(GL_BLEND);
   glBindVertexArray(0);
-  I.read_back(opt_, image_);                                         // resolve, read the pixels
+  I.read_back(opt_, image_);                                         // read the pixels
   return image_;
 }
 

@@ -35,8 +35,11 @@ M4 look_at(const V3f& eye, const V3f& target, const V3f& up);
 M4 perspective(float fovy, float aspect, float n, float f);
 M4 orthographic(float half_w, float half_h, float n, float f);
 
+/// A glyph's corner (u, v: font texture; hx < 0), or a plain quad's (u, v:
+/// px from its middle along its sides; hx, hy: its half sides, px).
 struct OverlayVertex {
   float x, y, u, v;
+  float hx, hy;
   std::uint8_t c[4];
 };
 
@@ -155,6 +158,7 @@ struct Renderer::Impl {
   }
   void text(const std::string& s, float x, float y, const Rgba& c);
   void rect(float x0, float y0, float x1, float y1, const Rgba& c);
+  void quad(float cx, float cy, float tx, float ty, float hx, float hy, const Rgba& c, bool soft_ends);
   void line(float x0, float y0, float x1, float y1, float width, const Rgba& c);
   void build_overlay(const RenderScene& s, int w, int h);
   void plot(const PlotSeries& p, float x0, float y0, float x1, float y1, double time, double span);
@@ -165,6 +169,7 @@ struct Renderer::Impl {
   void draw_scene(const RenderScene& s, const detail::FrameView& v, const detail::DynamicParts& parts,
                   const Eigen::Vector3f& sky);
   void draw_overlay(const RenderScene& s, int w, int h);
+  void resolve(const RenderOptions& opt);
   void read_back(const RenderOptions& opt, Image& image);
 };
 

@@ -130,11 +130,14 @@ const char* const kOverlayVertex = R"(#version 450 core
 layout(location = 0) in vec2 a_px;
 layout(location = 1) in vec2 a_uv;
 layout(location = 2) in vec4 a_col;
+layout(location = 3) in vec2 a_half;
 uniform vec2 u_size;
 out vec2 v_uv;
+out vec2 v_half;
 out vec4 v_col;
 void main() {
   v_uv = a_uv;
+  v_half = a_half;
   v_col = a_col;
   // y flipped like the scene: row 0 of the read-back image is the top
   gl_Position = vec4(a_px.x / u_size.x * 2.0 - 1.0, a_px.y / u_size.y * 2.0 - 1.0, 0.0, 1.0);
@@ -151,10 +154,17 @@ out vec4 o_col;
 void main() { o_col = vec4(v_col.rgb, v_col.a * texture(u_font, v_uv).r); }
 )";
 
+// (drawn after the resolve, one sample a pixel: the part of the pixel
+// about its centre that the quad covers, along each side)
 const char* const kOverlaySolidFragment = R"(#version 450 core
+in vec2 v_uv;
+in vec2 v_half;
 in vec4 v_col;
 out vec4 o_col;
-void main() { o_col = v_col; }
+void main() {
+  vec2 c = clamp(v_half + 0.5 - abs(v_uv), 0.0, 1.0);
+  o_col = vec4(v_col.rgb, v_col.a * c.x * c.y);
+}
 )";
 
 }  // namespace levelice::render::detail
