@@ -1,6 +1,7 @@
-// Where frames go: an H.264 video through Debian's ffmpeg (raw RGBA frames
-// piped into `ffmpeg -f rawvideo ... -c:v libx264 -pix_fmt yuv420p`, which
-// browsers play), or numbered PNG files.
+// Where frames go: an H.264 video through Debian's ffmpeg (raw frames, as
+// yuv420p converted here or RGBA for odd sizes, piped into `ffmpeg -f
+// rawvideo ... -c:v libx264 -pix_fmt yuv420p`, which browsers play), or
+// numbered PNG files.
 #pragma once
 
 #include "levelice/render/image.hpp"
