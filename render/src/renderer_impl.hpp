@@ -35,8 +35,11 @@ M4 look_at(const V3f& eye, const V3f& target, const V3f& up);
 M4 perspective(float fovy, float aspect, float n, float f);
 M4 orthographic(float half_w, float half_h, float n, float f);
 
+/// A glyph's corner (u, v: font texture; hx < 0), or a plain quad's (u, v:
+/// px from its middle along its sides; hx, hy: its half sides, px).
 struct OverlayVertex {
   float x, y, u, v;
+  float hx, hy;
   std::uint8_t c[4];
 };
 
@@ -46,6 +49,7 @@ Vertex vtx(float x, float y, float z, float nx, float ny, float nz, const Rgba& 
 
 // the GLSL sources (shaders.cpp)
 extern const char* const kLitVertex;
+extern const char* const kVertexLitVertex;
 extern const char* const kSolidFragment;
 extern const char* const kIceFragment;
 extern const char* const kFlatFragment;
@@ -68,6 +72,7 @@ struct FrameView {
 /// Where each part of the dynamic vertex buffer starts and how long it is.
 struct DynamicParts {
   GLint solid_count = 0;   ///< ice walls, pieces, solids (lit)
+  GLint vlit_first = 0;    ///< the last of them from here: floating pieces' tops, lit per vertex
   GLint fan_count = 0;     ///< the channel's stencil triangles
   GLint top_first = 0;     ///< the intact ice's top quad (6 vertices)
   GLint thick_first = 0;   ///< varying ice: the shaded grid over the ice top (unlit)
@@ -124,7 +129,7 @@ struct Renderer::Impl {
   std::vector<std::uint8_t> osmesa_buffer;
   GLuint fbo = 0, colour_rb = 0, depth_rb = 0;
   GLuint resolve_fbo = 0, resolve_rb = 0;
-  GLuint solid = 0, ice = 0, flat = 0, overlay = 0, overlay_solid = 0;
+  GLuint solid = 0, vlit = 0, ice = 0, flat = 0, overlay = 0, overlay_solid = 0;
   GLuint ship_vao = 0, ship_vbo = 0, dyn_vao = 0, dyn_vbo = 0, ov_vao = 0, ov_vbo = 0;
   GLuint font_tex = 0;
   GLsizei ship_vertices = 0;
@@ -153,6 +158,7 @@ struct Renderer::Impl {
   }
   void text(const std::string& s, float x, float y, const Rgba& c);
   void rect(float x0, float y0, float x1, float y1, const Rgba& c);
+  void quad(float cx, float cy, float tx, float ty, float hx, float hy, const Rgba& c, bool soft_ends);
   void line(float x0, float y0, float x1, float y1, float width, const Rgba& c);
   void build_overlay(const RenderScene& s, int w, int h);
   void plot(const PlotSeries& p, float x0, float y0, float x1, float y1, double time, double span);
@@ -163,6 +169,7 @@ struct Renderer::Impl {
   void draw_scene(const RenderScene& s, const detail::FrameView& v, const detail::DynamicParts& parts,
                   const Eigen::Vector3f& sky);
   void draw_overlay(const RenderScene& s, int w, int h);
+  void resolve(const RenderOptions& opt);
   void read_back(const RenderOptions& opt, Image& image);
 };
 
