@@ -14,6 +14,7 @@
 //     `git diff tests/scenes/references/results.json`: it lists every value
 //     that moved, and the commit says why.
 #include "levelice/engine/run.hpp"
+#include "levelice/engine/simulation.hpp"
 #include "levelice/scenes/loader.hpp"
 
 #include <catch2/catch.hpp>
@@ -93,4 +94,20 @@ TEST_CASE("pinned results: transit, turning and towed give their stored summarie
     REQUIRE(ref.contains(scene));
     compare(ref[scene], now[scene], scene);
   }
+}
+
+TEST_CASE("a ship stopped by ice it cannot break converges at every step", "[thick]") {
+  // The transit's ship at full power into 3 m ice (MODEL.md section 12,
+  // decisions 24-25): it stops at the edge and stands with its stem and
+  // sides pressed into the ice, sliding speeds near zero.  Before the
+  // friction's smoothing and the relaxed iteration 95 of its 24 000 steps
+  // did not converge (29 with the relaxation but Eq. 6-7's full friction at
+  // any speed, ice.friction_smoothing_speed = 0).
+  Scenario sc = load_scenario(std::string(LEVELICE_SCENES_DIR) + "/transit.toml");
+  apply_overrides(sc, {"ice.thickness=3", "run.duration=120", "run.steady_from=60"});
+  ShipSimulation sim(sc);
+  while (sim.time() < 120.0 - 1e-9) sim.step();
+  CHECK(std::abs(sim.state().nu(0)) < 0.1);   // it stands
+  CHECK(sim.counters().nonconverged_steps == 0);
+  CHECK(sim.counters().breaks > 0);           // it broke what it could at first
 }
