@@ -323,6 +323,14 @@ bool Hull::contains(const Vec2& p) const {
   // its distance test only when inside: the nearest segment (in the cell's
   // list) is within 1e-9 m exactly when one of the band's is (a segment
   // outside the band is more than 2e-9 m away in y), so the answer is the same
+  if (!band_parity(p)) return false;
+  double min_d2 = std::numeric_limits<double>::infinity();
+  for (std::uint32_t t = grid_.start[static_cast<std::size_t>(c)]; t < grid_.start[static_cast<std::size_t>(c) + 1]; ++t)
+    min_d2 = std::min(min_d2, segment_distance_sq(segments_[grid_.list[t]], p));
+  return min_d2 > kBoundaryTol * kBoundaryTol;
+}
+
+bool Hull::band_parity(const Vec2& p) const {
   bool inside = false;
   const long nb = static_cast<long>(bands_.size());
   const long band = std::clamp(static_cast<long>(std::floor((p.y() - band_y0_) / band_h_)), 0L, nb - 1);
@@ -334,11 +342,7 @@ bool Hull::contains(const Vec2& p) const {
       if (p.x() < x_cross) inside = !inside;
     }
   }
-  if (!inside) return false;
-  double min_d2 = std::numeric_limits<double>::infinity();
-  for (std::uint32_t t = grid_.start[static_cast<std::size_t>(c)]; t < grid_.start[static_cast<std::size_t>(c) + 1]; ++t)
-    min_d2 = std::min(min_d2, segment_distance_sq(segments_[grid_.list[t]], p));
-  return min_d2 > kBoundaryTol * kBoundaryTol;
+  return inside;
 }
 
 bool Hull::contains(const Vec2& p, ContainsMemo& m) const {
@@ -360,17 +364,7 @@ bool Hull::contains(const Vec2& p, ContainsMemo& m) const {
     // the cell's candidates is both contains()'s min_d2 and the one that
     // nearest_segment() takes the root of (the minimum does not depend on
     // how it is found)
-    bool parity = false;
-    const long nb = static_cast<long>(bands_.size());
-    const long band = std::clamp(static_cast<long>(std::floor((p.y() - band_y0_) / band_h_)), 0L, nb - 1);
-    for (std::uint32_t j : bands_[static_cast<std::size_t>(band)]) {
-      const Vec2& a = segments_[j].a;
-      const Vec2& b = segments_[j].b;
-      if ((a.y() > p.y()) != (b.y() > p.y())) {
-        const double x_cross = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
-        if (p.x() < x_cross) parity = !parity;
-      }
-    }
+    const bool parity = band_parity(p);
     double min_d2 = std::numeric_limits<double>::infinity();
     const std::uint32_t* it = grid_.list.data() + grid_.start[static_cast<std::size_t>(c)];
     const std::uint32_t* end = grid_.list.data() + grid_.start[static_cast<std::size_t>(c) + 1];

@@ -152,15 +152,22 @@ TEST_CASE("wedge radius factors: lognormal, mean 1, the stated CoV, independent 
   CHECK(sorted[10000] == Approx(std::exp(-0.5 * std::log1p(0.09))).epsilon(0.01));
 }
 
+namespace {
+// a 6 m x 2 m box waterline, 45 deg all round, bow at x = 1
+Hull box_hull_45() {
+  const double slope = 45.0 * std::numbers::pi / 180.0;
+  return Hull::make({{-5, -1}, {1, -1}, {1, 1}, {-5, 1}, {-5, -1}}, {slope, slope, slope, slope, slope}, "test",
+                    "hull.waterline");
+}
+}  // namespace
+
 TEST_CASE("a zone's bending load and area use the local ice", "[ice][variability]") {
   // Pf = Cf (theta/pi)^2 sigma_f h^2 (Eq. 10) with the local sigma_f and h
   IceProperties ice;
   ice.thickness = 0.6;
   ice.variability.thickness = {0.3, 20.0};
   ice.variability.flexural_strength = {0.3, 20.0};
-  const double slope = 45.0 * std::numbers::pi / 180.0;
-  const Hull hull = Hull::make({{-5, -1}, {1, -1}, {1, 1}, {-5, 1}, {-5, -1}}, {slope, slope, slope, slope, slope}, "test",
-                               "hull.waterline");
+  const Hull hull = box_hull_45();
   const IceModel model = IceModel::make(ice, WaterProperties{}, 5);
   std::vector<Vec2> pts;
   for (int i = 0; i <= 200; ++i) pts.emplace_back(0.9, 5.0 - 0.05 * i);
@@ -199,9 +206,7 @@ TEST_CASE("in varying ice a zone's force does not jump as nodes enter and leave 
   IceProperties ice;
   ice.thickness = 0.6;
   ice.variability.crushing_strength = {0.3, 1.0};
-  const double slope = 45.0 * std::numbers::pi / 180.0;
-  const Hull hull = Hull::make({{-5, -1}, {1, -1}, {1, 1}, {-5, 1}, {-5, -1}}, {slope, slope, slope, slope, slope}, "test",
-                               "hull.waterline");
+  const Hull hull = box_hull_45();
   const IceModel model = IceModel::make(ice, WaterProperties{}, 11);
   std::vector<Vec2> pts;
   for (int i = 0; i <= 200; ++i) pts.emplace_back(0.9, 5.0 - 0.05 * i);

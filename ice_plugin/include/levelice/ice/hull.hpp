@@ -137,6 +137,9 @@ class Hull {
   // a point's inside test needs only the segments of its band
   std::vector<std::vector<std::uint32_t>> bands_;
   double band_y0_ = 0, band_h_ = 1;
+  /// the crossing-number parity of p over its band's segments (odd: inside,
+  /// unless p is on the waterline)
+  bool band_parity(const Vec2& p) const;
   // the query grid (see the file comment): cell (i, k) covers
   // [x0 + i h, x0 + (i+1) h) x [y0 + k h, y0 + (k+1) h)
   struct Grid {
