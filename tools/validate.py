@@ -49,7 +49,7 @@ def cases():
         "towed_5_again": ("scenes/towed.toml", []),
         "towed_2": ("scenes/towed.toml", TOWED_2),
         "transit_half_spacing": ("scenes/transit.toml", ["ice_sheet.node_spacing=0.05"]),
-        "transit_half_dt": ("scenes/transit.toml", ["stepper.dt=0.0025"]),
+        "transit_half_dt": ("scenes/transit.toml", ["stepper.dt=0.005"]),
         "transit_no_autopilot": ("scenes/transit.toml", ["controls.autopilot=false"]),
     }
     for d in SPACINGS:
@@ -380,8 +380,8 @@ def main():
     base = tr["ice_resistance_N"]
     def sem(r):
         return r.get("ice_resistance_sem_N") or float("nan")
-    for name, label in (("transit", "defaults (Δ = 0.1 m, δt = 5 ms)"), ("transit_half_spacing", "Δ = 0.05 m"),
-                        ("transit_half_dt", "δt = 2.5 ms")):
+    for name, label in (("transit", "defaults (Δ = 0.1 m, δt = 10 ms)"), ("transit_half_spacing", "Δ = 0.05 m"),
+                        ("transit_half_dt", "δt = 5 ms")):
         r = res[name]
         vs, z = "—", "—"
         if name != "transit":
@@ -439,7 +439,7 @@ def main():
             float(r["thickness_m"]), float(r["speed_mps"]), float(r["speed_kn"]), float(r["lindqvist_speed_mps"]),
             float(r["lindqvist_speed_kn"]), kn(float(r["ice_resistance_N"])), kn(float(r["breaking_resistance_N"])),
             r["steady_window_s"].replace(":", "-"), "yes" if r["converged"] == "1" else "no",
-            r["nonconverged_steps"], round(float(r["simulated_s"]) / 0.005)))
+            r["nonconverged_steps"], round(float(r["simulated_s"]) / 0.01)))
     w("")
     at = {round(float(r["thickness_m"]), 3): r for r in hv}
     spec_r = at.get(SPEC_HV[0])

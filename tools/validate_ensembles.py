@@ -285,14 +285,17 @@ def main():
     half_d, hd_cmd = ensemble(args, "transit_varying_half_spacing", "scenes/transit.toml",
                               VARYING + ["ice_sheet.node_spacing=0.05"], reuse=args.reuse)
     half_t, ht_cmd = ensemble(args, "transit_varying_half_dt", "scenes/transit.toml",
-                              VARYING + ["stepper.dt=0.0025"], reuse=args.reuse)
+                              VARYING + ["stepper.dt=0.005"], reuse=args.reuse)
+    quarter_t, qt_cmd = ensemble(args, "transit_varying_quarter_dt", "scenes/transit.toml",
+                                 VARYING + ["stepper.dt=0.0025"], reuse=args.reuse)
     w("| case | mean ice resistance | within the default's CI? | command |")
     w("|---|---|---|---|")
 
     def within(a, b):
         return abs(a["mean"] - b["mean"]) <= math.hypot(a["ci95"], b["ci95"])
-    w("| default (Δ = 0.1 m, δt = 5 ms) | %s | — | `%s` |" % (pm(ice), tv_cmd))
-    for s, c, lab in ((half_d, hd_cmd, "Δ/2 = 0.05 m"), (half_t, ht_cmd, "δt/2 = 2.5 ms")):
+    w("| default (Δ = 0.1 m, δt = 10 ms) | %s | — | `%s` |" % (pm(ice), tv_cmd))
+    for s, c, lab in ((half_d, hd_cmd, "Δ/2 = 0.05 m"), (half_t, ht_cmd, "δt/2 = 5 ms"),
+                      (quarter_t, qt_cmd, "δt/4 = 2.5 ms")):
         x = q(s, "ice_resistance_N")
         w("| %s | %s (%+.1f %%) | %s | `%s` |" % (lab, pm(x), (x["mean"] / ice["mean"] - 1) * 100,
                                                    "yes" if within(x, ice) else "**no**", c))

@@ -148,7 +148,11 @@ TEST_CASE("after 3 s of transit the scene's channel is cut into the ice and its 
   SceneBuilder b(sc);
   // the surge ice force of every step, to average by hand over each 0.05 s visual step
   std::vector<double> step_force;   // kN, -F1_ice of the step ending at (k + 1) dt
-  for (int k = 0; k < 600; ++k) {
+  const auto steps = static_cast<std::size_t>(std::lround(3.0 / sc.stepper.dt));
+  const auto per_visual = static_cast<std::size_t>(std::lround(0.05 / sc.stepper.dt));   // steps per 0.05 s
+  const auto per_second = static_cast<std::size_t>(std::lround(1.0 / sc.stepper.dt));
+  REQUIRE(per_visual >= 1);
+  for (std::size_t k = 0; k < steps; ++k) {
     sim.step();
     b.on_step(sim);
     step_force.push_back(-sim.forces().ice()(0) / 1e3);
@@ -186,14 +190,14 @@ TEST_CASE("after 3 s of transit the scene's channel is cut into the ice and its 
   CHECK(s.track[s.track.size() - 2] == s.ship.position());
   CHECK((s.track.back() - stem).norm() < 1e-12);
 
-  // the force plot: one sample per 0.05 s visual step, the mean of its ten 0.005 s steps
+  // the force plot: one sample per 0.05 s visual step, the mean of its steps
   REQUIRE(!s.plots.empty());
   const PlotSeries& plot = s.plots[0];
   REQUIRE(plot.samples.size() == 60);
   for (std::size_t k = 0; k < plot.samples.size(); ++k) {
     double mean = 0;
-    for (std::size_t j = 10 * k; j < 10 * k + 10; ++j) mean += step_force[j];
-    mean /= 10;
+    for (std::size_t j = per_visual * k; j < per_visual * (k + 1); ++j) mean += step_force[j];
+    mean /= static_cast<double>(per_visual);
     INFO("visual step " << k);
     CHECK(plot.samples[k].x() == Approx(0.05 * static_cast<double>(k + 1)).epsilon(1e-12));
     CHECK(plot.samples[k].y() == Approx(mean).epsilon(1e-9).margin(1e-9));
@@ -220,8 +224,8 @@ TEST_CASE("after 3 s of transit the scene's channel is cut into the ice and its 
   std::snprintf(speed, sizeof speed, "speed %.1f kn", kn);
   CHECK(s.lines[1].rfind(speed, 0) == 0);
   double last_second = 0;
-  for (std::size_t j = 400; j < 600; ++j) last_second += step_force[j];
-  last_second /= 200;
+  for (std::size_t j = steps - per_second; j < steps; ++j) last_second += step_force[j];
+  last_second /= static_cast<double>(per_second);
   INFO(s.lines[2] << " against a 1 s mean of " << last_second << " kN");
   std::string force = s.lines[2].substr(std::string("surge ice force ").size());
   while (force.rfind(fsp, 0) == 0) force = force.substr(fsp.size());

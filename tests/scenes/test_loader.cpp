@@ -290,7 +290,7 @@ TEST_CASE("scene values out of range are refused naming file and key", "[scenes]
       {"[ice_sheet]\nnode_spacing = 0\n", "ice_sheet.node_spacing", "> 0 and <= 10 m (got 0 m)"},
       {"[stepper]\ndt = 0.2\n", "stepper.dt", "in [1e-06, 0.1] s (a shorter step is lost in Bullet's float time) (got 0.2 s)"},
       {"[stepper]\ndt = 1e-7\n", "stepper.dt", "(got 1e-07 s)"},
-      {"[run]\nduration = 1e17\n", "run.duration", "at most 1e+09 steps of stepper.dt = 0.005 s"},
+      {"[run]\nduration = 1e17\n", "run.duration", "at most 1e+09 steps of stepper.dt = 0.01 s"},
       {"[run]\nduration = 1e-9\nsteady_from = 0\n", "run.duration", "at least one and at most"},
       {"[stepper]\ntolerance = 1\n", "stepper.tolerance", "got 1"},
       {"[stepper]\nmax_iterations = 0\n", "stepper.max_iterations", "got 0"},

@@ -83,7 +83,7 @@ struct MotionSpec {
 
 /// The Newmark stepper (MODEL.md §8).  Keys: "stepper.<name>".
 struct StepperOptions {
-  double dt = 0.005;             ///< delta t, s
+  double dt = 0.01;              ///< delta t, s (MODEL.md section 8; 10 ms: VALIDATION.md section T)
   double tolerance = 1e-3;       ///< epsilon of Eq. 35
   int max_iterations = 30;       ///< per step
   bool coriolis = true;          ///< add the Coriolis-centripetal terms (MODEL.md §8 Decision)
