@@ -103,6 +103,8 @@ void StepperOptions::validate(const std::string& where) const {
                 "in [" + format_number(kMinTimeStep) + ", 0.1] s (a shorter step is lost in Bullet's float time)", "s");
   require_value(tolerance > 0 && tolerance < 1, tolerance, where, "stepper.tolerance",
                 "> 0 and < 1 (relative change of the forces, Eq. 35)");
+  require_value(break_tolerance >= 0 && break_tolerance < 1, break_tolerance, where, "stepper.break_tolerance",
+                "in [0, 1) (the excess FV/Pf - 1 allowed at a located break)");
   require(max_iterations >= 1, where, "stepper.max_iterations",
           "must be >= 1 (got " + std::to_string(max_iterations) + ")");
 }

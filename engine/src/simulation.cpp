@@ -219,7 +219,7 @@ ShipSimulation::Advance& ShipSimulation::advance_to_failure(const KinematicState
           st.converged = st.converged && b->converged;
           return ratio_of(b->eval) - 1;
         },
-        [&] { std::swap(a, b); });
+        [&] { std::swap(a, b); }, opt.break_tolerance);
     ++st.located_breaks;
   }
   clock.lap(profile_.iterate_s);

@@ -486,6 +486,7 @@ const std::vector<Field<Scenario>>& scene_schema() {
     f.push_back(integer("stepper.max_iterations", &S::stepper, &StepperOptions::max_iterations));
     f.push_back(boolean("stepper.coriolis", &S::stepper, &StepperOptions::coriolis));
     f.push_back(boolean("stepper.locate_breaks", &S::stepper, &StepperOptions::locate_breaks));
+    f.push_back(number("stepper.break_tolerance", &S::stepper, &StepperOptions::break_tolerance));
     f.push_back(number("run.duration", &S::run, &RunOptions::duration));
     f.push_back(number("run.steady_from", &S::run, &RunOptions::steady_from));
     f.push_back(integer("run.record_every", &S::run, &RunOptions::record_every));

@@ -49,3 +49,39 @@ TEST_CASE("the step's budget: at most max_iterations trials, and none once the b
   CHECK(locate_failure(tight, 1e-3, 8, [&](double) { ++trials; return 0.0; }, [] {}) == 0.1 + 1e-4);
   CHECK(trials == 0);
 }
+
+TEST_CASE("an excess tolerance stops once g at the upper end is within it, aiming inside it",
+          "[break_location]") {
+  // linear g = f - 0.37: the secant aimed at g = tol/2 lands there, inside (0, tol]: one trial
+  {
+    FailureBracket b{0, 1, -0.37, 0.63};
+    int trials = 0;
+    const double f = locate_failure(b, 1e-6, 8, [&](double x) { ++trials; return x - 0.37; }, [] {}, 0.01);
+    CHECK(trials == 1);
+    CHECK(f == Approx(0.375).margin(1e-12));
+    CHECK(b.g_hi == Approx(0.005).margin(1e-12));
+  }
+  // the same g without it closes the bracket to 1e-6: more trials, the root itself
+  {
+    FailureBracket b{0, 1, -0.37, 0.63};
+    int trials = 0;
+    locate_failure(b, 1e-6, 8, [&](double x) { ++trials; return x - 0.37; }, [] {});
+    CHECK(trials > 1);
+  }
+  // curved g: every accepted upper end has g >= 0, and the search stops at the first with g <= tol
+  auto g = [](double x) { return std::exp(5 * x) - 2; };   // root ln 2 / 5
+  for (double tol : {0.1, 0.01, 0.001}) {
+    INFO("tolerance " << tol);
+    FailureBracket b{0, 1, g(0), g(1)};
+    std::vector<double> excess;
+    int trials = 0;
+    const double f = locate_failure(b, 1e-12, 50, [&](double x) { ++trials; return g(x); },
+                                    [&] { excess.push_back(g(b.hi)); }, tol);
+    REQUIRE(!excess.empty());
+    CHECK(g(f) >= 0);
+    CHECK(g(f) <= tol);
+    for (std::size_t i = 0; i + 1 < excess.size(); ++i) CHECK(excess[i] > tol);   // it went on only while above
+    CHECK(g(b.lo) < 0);
+    CHECK(trials <= 12);
+  }
+}

@@ -88,6 +88,10 @@ struct StepperOptions {
   int max_iterations = 30;       ///< per step
   bool coriolis = true;          ///< add the Coriolis-centripetal terms (MODEL.md §8 Decision)
   bool locate_breaks = true;     ///< place bending failures inside the step (MODEL.md §8)
+  /// a located failure is committed once its zone's FV/Pf - 1 is at most
+  /// this (and >= 0): the overshoot of the failure load allowed, a fraction
+  /// of Pf; 0 locates to 1e-3 dt in time only (MODEL.md §12 decision 14)
+  double break_tolerance = 0.003;
   void validate(const std::string& where) const;
 };
 

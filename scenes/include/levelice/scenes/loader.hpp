@@ -38,7 +38,7 @@
 //                  autopilot, autopilot_heading_deg, autopilot_kp,
 //                  autopilot_kd
 //   [motion]       mode ("free" | "towed"), towed_speed
-//   [stepper]      dt, tolerance, max_iterations, coriolis, locate_breaks
+//   [stepper]      dt, tolerance, max_iterations, coriolis, locate_breaks, break_tolerance
 //   [run]          duration, steady_from, record_every
 // Keys left out keep the defaults of the structs' initializers.
 #pragma once
