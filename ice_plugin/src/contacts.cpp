@@ -263,14 +263,31 @@ void find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose, Con
   }
   cache.tested_ += tested;
   out.candidates = static_cast<std::size_t>(tested);
-  // zones in key order (IceEdge: the order results depend on)
-  std::sort(inside.begin(), inside.end(),
-            [&](IceEdge::NodeId a, IceEdge::NodeId b) { return edge.key(a) < edge.key(b); });
-  if (++cache.in_count_ == 0) {
-    std::fill(cache.in_stamp_.begin(), cache.in_stamp_.end(), 0);
-    cache.in_count_ = 1;
+  // zones in key order (IceEdge: the order results depend on).  The nodes
+  // are distinct (one current entry per node), so the same count, each
+  // marked inside at the last search, is the same set: in an unchanged edge
+  // (keys change only by edits) its order is the last search's
+  bool same = cache.sorted_edge_ != 0 && cache.sorted_edge_ == edge.uid() &&
+              cache.sorted_edits_ == edge.edit_count() && inside.size() == cache.sorted_.size();
+  for (std::size_t k = 0; same && k < inside.size(); ++k) {
+    const IceEdge::NodeId id = inside[k];
+    same = id < cache.in_stamp_.size() && cache.in_stamp_[id] == cache.in_count_;
   }
-  for (IceEdge::NodeId id : inside) cache.in_stamp_[id] = cache.in_count_;
+  if (same) {
+    inside.assign(cache.sorted_.begin(), cache.sorted_.end());
+    ++cache.reordered_;
+  } else {
+    std::sort(inside.begin(), inside.end(),
+              [&](IceEdge::NodeId a, IceEdge::NodeId b) { return edge.key(a) < edge.key(b); });
+    if (++cache.in_count_ == 0) {
+      std::fill(cache.in_stamp_.begin(), cache.in_stamp_.end(), 0);
+      cache.in_count_ = 1;
+    }
+    for (IceEdge::NodeId id : inside) cache.in_stamp_[id] = cache.in_count_;
+    cache.sorted_.assign(inside.begin(), inside.end());
+    cache.sorted_edge_ = edge.uid();
+    cache.sorted_edits_ = edge.edit_count();
+  }
   auto is_inside = [&](IceEdge::NodeId id) {
     return id != IceEdge::kNone && id < cache.in_stamp_.size() && cache.in_stamp_[id] == cache.in_count_;
   };

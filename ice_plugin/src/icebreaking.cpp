@@ -265,6 +265,8 @@ std::pair<Vec2, Vec2> chord_ends(const IceEdge& edge, IceEdge::NodeId centre, do
       return {edge.position(b.end), edge.position(f.end)};
   }
   // chord_ends' walks, remembering what a walk at another radius needs
+  // (the ends may change: the sector's width is found again)
+  m.has_width = false;
   const Vec2 c = edge.position(centre);
   auto walk = [&](bool forward) {
     LoadsMemo::Walk& w = m.walk[forward ? 1 : 0];
@@ -297,12 +299,20 @@ double opening_angle(const IceEdge& edge, IceEdge::NodeId centre, double radius,
   return theta;
 }
 
-double sector_in_front(const Vec2& forward, const Vec2& backward, const Vec2& front) {
-  constexpr double pi = std::numbers::pi;
+namespace {
+// sector_in_front in two parts: the sector's width, which depends on the
+// chords alone (the same between evaluations while the chords' ends are:
+// LoadsMemo::Chords keeps it), and its part in front
+double sector_width(const Vec2& forward, const Vec2& backward) {
   // the ice sector runs counter-clockwise from the forward chord to the
   // backward one (intact ice lies on the left of the edge's direction)
   double width = std::atan2(cross(forward, backward), forward.dot(backward));
-  if (width < 0) width += 2 * pi;
+  if (width < 0) width += 2 * std::numbers::pi;
+  return width;
+}
+
+double sector_part_in_front(const Vec2& forward, double width, const Vec2& front) {
+  constexpr double pi = std::numbers::pi;
   const double start = std::atan2(cross(front, forward), front.dot(forward));   // (-pi, pi]
   // overlap of [start, start + width] with [-pi/2, pi/2] + 2 pi k
   double overlap = 0;
@@ -312,6 +322,11 @@ double sector_in_front(const Vec2& forward, const Vec2& backward, const Vec2& fr
     if (hi > lo) overlap += hi - lo;
   }
   return std::min(overlap, pi);
+}
+}  // namespace
+
+double sector_in_front(const Vec2& forward, const Vec2& backward, const Vec2& front) {
+  return sector_part_in_front(forward, sector_width(forward, backward), front);
 }
 
 double opening_angle_in_front(const IceEdge& edge, IceEdge::NodeId centre, double radius,
@@ -491,8 +506,13 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
     if (memo) {
       if (memo->chords.size() < contacts.zones.size()) memo->chords.resize(contacts.zones.size());
       const Vec2 c = edge.position(centre);
-      const auto [back, fwd] = chord_ends(edge, centre, radius, 100000, memo->chords[kz]);
-      zl.opening_angle = sector_in_front(fwd - c, back - c, front_E);
+      LoadsMemo::Chords& ch = memo->chords[kz];
+      const auto [back, fwd] = chord_ends(edge, centre, radius, 100000, ch);
+      if (!ch.has_width) {
+        ch.width = sector_width(fwd - c, back - c);
+        ch.has_width = true;
+      }
+      zl.opening_angle = sector_part_in_front(fwd - c, ch.width, front_E);
     } else {
       zl.opening_angle = opening_angle_in_front(edge, centre, radius, front_E);
     }

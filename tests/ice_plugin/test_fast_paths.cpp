@@ -319,3 +319,60 @@ TEST_CASE("forgetting far ice simplifies only the far runs and keeps the order o
   CHECK(n < 4001);
   CHECK(e.key(n) == 4001);
 }
+
+TEST_CASE("the contact cache's reused key order and the chords' kept sector width give the plain answers",
+          "[contacts][fast]") {
+  // random trial poses around a wavering course, each step's trials
+  // repeated (the same nodes in the same edge: the last key order is
+  // taken) and jittered (nodes come and go), random velocities (the chords'
+  // radius changes: the walks' ends are kept or found again), commits with
+  // breaks and clearing in between (the edge changes: sorted again)
+  const Hull hull = test::tor_viking_like_hull();
+  IceProperties ice;
+  ice.thickness = 0.6;
+  IceSheet sheet = IceSheet::straight(IceModel::make(ice, WaterProperties{}),
+                                      Vec2(hull.x_max() + 2.0, 0), 0.0, deg(-15), 500.0, 0.1);
+  ContactCache cache;
+  LoadsMemo memo;
+  ContactSet fast;
+  IceLoads fast_loads;
+  std::mt19937_64 rng(2012);
+  std::uniform_real_distribution<double> jitter(-1.0, 1.0);
+  long compared = 0, different = 0, different_loads = 0, contacts = 0;
+  std::size_t breaks = 0;
+  const double dt = 0.01;
+  for (int k = 1; k <= 800; ++k) {
+    const double t = k * dt;
+    const Pose2 pose{6.0 * t, 0.5 * std::sin(0.4 * t), 0.03 * std::sin(0.25 * t)};
+    sheet.prepare(hull, pose, 2.0);
+    cache.follow(sheet.edge(), hull);
+    const int trials = 1 + static_cast<int>(rng() % 5);
+    Pose2 trial = pose;
+    for (int it = 0; it < trials; ++it) {
+      if (rng() % 3 != 0)   // else the last trial again
+        trial = Pose2{pose.x + 1e-3 * jitter(rng), pose.y + 1e-3 * jitter(rng), pose.psi + 1e-5 * jitter(rng)};
+      const Twist2 nu{6.0 + 2.0 * jitter(rng), 0.3 * jitter(rng), 0.01 * jitter(rng)};
+      find_contacts(sheet.edge(), hull, trial, cache, fast);
+      const ContactSet plain = find_contacts(sheet.edge(), hull, trial);
+      ++compared;
+      if (!same_contacts(fast, plain)) ++different;
+      evaluate_icebreaking(sheet.model(), hull, sheet.edge(), fast, trial, nu, sheet.drift_E, fast_loads, &memo);
+      IceLoads plain_loads;
+      evaluate_icebreaking(sheet.model(), hull, sheet.edge(), plain, trial, nu, sheet.drift_E, plain_loads);
+      if (!same_loads(fast_loads, plain_loads)) ++different_loads;
+      contacts += static_cast<long>(plain.nodes_in_contact());
+    }
+    const Twist2 nu{6.0, 0.2 * std::cos(0.4 * t), 0.0075 * std::cos(0.25 * t)};
+    const IceEvaluation ev = sheet.evaluate(hull, pose, nu);
+    breaks += sheet.commit(hull, ev, pose, nu, t).breaks;
+    sheet.take_breaks();
+    cache.follow(sheet.edge(), hull);
+  }
+  INFO("compared " << compared << ", breaks " << breaks << ", contact nodes " << contacts
+                   << ", key orders reused " << cache.reordered());
+  CHECK(different == 0);
+  CHECK(different_loads == 0);
+  CHECK(breaks > 50);
+  CHECK(contacts > 10000);
+  CHECK(cache.reordered() > compared / 4);      // the last order was taken often
+}

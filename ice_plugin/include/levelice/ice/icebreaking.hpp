@@ -92,9 +92,10 @@ class ContactCache {
   /// Reads the edge's edit log up to now and classifies the edited nodes
   /// (cheap; searches do it too).
   void follow(const IceEdge& edge, const Hull& hull);
-  void reset() { valid_ = false; }
+  void reset() { valid_ = false; sorted_edge_ = 0; }
   long rebuilds() const { return rebuilds_; }
   long tested() const { return tested_; }   ///< nodes tested against the hull, in all
+  long reordered() const { return reordered_; }   ///< searches that took the last one's key order
 
  private:
   friend void find_contacts(const IceEdge&, const Hull&, const Pose2&, ContactCache&, ContactSet&);
@@ -116,10 +117,16 @@ class ContactCache {
   std::vector<std::uint32_t> in_stamp_;  // per node id: == in_count_ when inside now
   std::vector<Hull::ContainsMemo> contains_;   // per node id: its last test (a speed-up only)
   std::uint32_t in_count_ = 0;
+  // the last search's inside nodes in key order (in_stamp_ marks them), and
+  // the edge's state they were sorted in (IceEdge::uid, edit_count; edge 0:
+  // none): a search that finds the same nodes in the same edge takes this
+  // order instead of sorting again (a node's key changes only by an edit)
+  std::vector<IceEdge::NodeId> sorted_;
+  std::uint64_t sorted_edge_ = 0, sorted_edits_ = 0;
   std::uint64_t seen_ = 0;             // edits read from the edge's log
   std::size_t stale_ = 0;              // stale entries in the lists
   std::vector<IceEdge::NodeId> segments_, inside_, edited_;
-  long rebuilds_ = 0, tested_ = 0;
+  long rebuilds_ = 0, tested_ = 0, reordered_ = 0;
   void grow(std::size_t pool);
   std::uint32_t next_visit();
 };
@@ -200,7 +207,8 @@ struct IceModel {
 /// ended at, the largest squared distance of the nodes it passed and the
 /// squared distance of the end node.  A walk at another radius r ends at
 /// the same node when every node passed is nearer than r and the end node
-/// (if the walk stopped there by distance) is not.
+/// (if the walk stopped there by distance) is not; then the chords are the
+/// same and so is the width of the sector between them (kept too).
 struct LoadsMemo {
   std::vector<Hull::NearestMemo> nodes, ends;
   struct Walk {
@@ -213,6 +221,10 @@ struct LoadsMemo {
     IceEdge::NodeId centre = IceEdge::kNone;
     std::size_t max_nodes = 0;
     Walk walk[2];                        // backwards, forwards
+    // the width of the sector between the chords to the walks' ends (set
+    // by evaluate_icebreaking; walking again unsets it)
+    double width = 0;
+    bool has_width = false;
   };
   std::vector<Chords> chords;
 };
