@@ -104,25 +104,20 @@ bool shortest_digits(double v, std::uint64_t& digits, int& exponent) {
   unsigned last = static_cast<unsigned>(f10 >> sh);
   bool vr_tz = (f10 & mask) == 0;
   int removed = 0;
-  while (vp / 10 > vm / 10) {
-    vm_tz &= vm % 10 == 0;
+  auto drop_digit = [&] {   // one decimal digit off all three, v's into `last`
     vr_tz &= last == 0;
     last = static_cast<unsigned>(vr % 10);
     vr /= 10;
     vp /= 10;
     vm /= 10;
     ++removed;
+  };
+  while (vp / 10 > vm / 10) {
+    vm_tz &= vm % 10 == 0;
+    drop_digit();
   }
-  if (vm_tz) {
-    while (vm % 10 == 0) {
-      vr_tz &= last == 0;
-      last = static_cast<unsigned>(vr % 10);
-      vr /= 10;
-      vp /= 10;
-      vm /= 10;
-      ++removed;
-    }
-  }
+  if (vm_tz)
+    while (vm % 10 == 0) drop_digit();
   if (vr_tz && last == 5 && vr % 2 == 0) last = 4;   // a tie: to even
   digits = vr + ((vr == vm && !vm_tz) || last >= 5);
   exponent = removed - j;
