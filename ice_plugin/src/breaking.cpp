@@ -43,16 +43,19 @@ void append_line(std::vector<Vec2>& out, const Vec2& a, const Vec2& b, double sp
 //    f < -(sagitta + 1e-6) inside D by more than 1e-6 m: every edge test
 //    gives the same sign there, far beyond rounding.  Between the two (and
 //    when D has an edge shorter than 1 mm) the plain test over all edges runs.
-//  - edges(a, b) lists, ascending, the edges of D whose box (inflated by
-//    1e-6 m) meets the box of a -> b: the only ones an exact intersection
-//    test can find crossing it (a uniform grid of D's box; all edges for a
-//    long a -> b).  Tested in ascending order, they give the crossings in the
-//    plain loop's order.
+//  - edges(a, b) lists, ascending, edges of D that include every edge whose
+//    box (inflated by 1e-6 m) meets the box of a -> b (inflated likewise):
+//    the only ones an exact intersection test can find crossing it.  D's
+//    edges are grouped in runs of kBlock consecutive ones, each run boxed
+//    (neighbours along D are neighbours in space); a query tests the boxes
+//    of the runs, then of the edges of the runs it meets.  Tested in
+//    ascending order, they give the crossings in the plain loop's order.
 class WedgeIndex {
  public:
+  // (`blocks`: storage for the runs' boxes, reused from call to call)
   WedgeIndex(const std::vector<Vec2>& D, const Vec2& c1, double r1, const Vec2& c2, double r2,
-             double spacing)
-      : D_(D) {
+             double spacing, std::vector<Box2>& blocks)
+      : D_(D), blocks_(blocks) {
     const double dist = (c2 - c1).norm();
     if (dist < spacing || dist + std::min(r1, r2) <= std::max(r1, r2)) {
       // the one circle of wedge_polygon
@@ -68,43 +71,22 @@ class WedgeIndex {
     const std::size_t N = D_.size();
     double lmax = 0, lmin = 1e300;
     for (const Vec2& p : D_) box_.expand(p);
+    blocks_.assign((N + kBlock - 1) / kBlock, Box2{});
     for (std::size_t e = 0; e < N; ++e) {
-      const double l = (D_[(e + 1) % N] - D_[e]).norm();
+      const Vec2& p = D_[e];
+      const Vec2& q = D_[(e + 1) % N];
+      const double l = (q - p).norm();
       lmax = std::max(lmax, l);
       lmin = std::min(lmin, l);
+      Box2& bb = blocks_[e / kBlock];
+      bb.expand(p);
+      bb.expand(q);
     }
+    for (Box2& bb : blocks_) bb.inflate(2e-6);
     // sagitta of a chord of length L on a circle of radius r: <= L^2 / (4 r)
     sagitta_ = lmax * lmax / (4 * rmin_) + 1e-9;
     certified_ = lmin >= 1e-3 && rmin_ > 0;
-    // edge grid, cells about two spacings wide
     box_.inflate(1e-6);
-    h_ = std::max(2 * spacing, 1e-3);
-    nx_ = std::max(1L, static_cast<long>(std::ceil((box_.hi.x() - box_.lo.x()) / h_)));
-    ny_ = std::max(1L, static_cast<long>(std::ceil((box_.hi.y() - box_.lo.y()) / h_)));
-    if (nx_ * ny_ > 40000) { nx_ = ny_ = 0; return; }   // (a huge wedge: plain loops)
-    start_.assign(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
-    auto cells = [&](std::size_t e, long& i0, long& i1, long& k0, long& k1) {
-      const Vec2& p = D_[e];
-      const Vec2& q = D_[(e + 1) % N];
-      cell_range(std::min(p.x(), q.x()) - 1e-6, std::max(p.x(), q.x()) + 1e-6,
-                 std::min(p.y(), q.y()) - 1e-6, std::max(p.y(), q.y()) + 1e-6, i0, i1, k0, k1);
-    };
-    for (std::size_t e = 0; e < N; ++e) {
-      long i0, i1, k0, k1;
-      cells(e, i0, i1, k0, k1);
-      for (long k = k0; k <= k1; ++k)
-        for (long i = i0; i <= i1; ++i) ++start_[static_cast<std::size_t>(k * nx_ + i) + 1];
-    }
-    for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
-    list_.resize(start_.back());
-    std::vector<std::uint32_t> at(start_.begin(), start_.end() - 1);
-    for (std::size_t e = 0; e < N; ++e) {   // ascending e in every cell
-      long i0, i1, k0, k1;
-      cells(e, i0, i1, k0, k1);
-      for (long k = k0; k <= k1; ++k)
-        for (long i = i0; i <= i1; ++i)
-          list_[at[static_cast<std::size_t>(k * nx_ + i)]++] = static_cast<std::uint32_t>(e);
-    }
   }
 
   bool inside(const Vec2& p) const {
@@ -125,30 +107,23 @@ class WedgeIndex {
     const double x0 = std::min(a.x(), b.x()) - 1e-6, x1 = std::max(a.x(), b.x()) + 1e-6;
     const double y0 = std::min(a.y(), b.y()) - 1e-6, y1 = std::max(a.y(), b.y()) + 1e-6;
     if (x1 < box_.lo.x() || x0 > box_.hi.x() || y1 < box_.lo.y() || y0 > box_.hi.y()) return;
-    long i0, i1, k0, k1;
-    if (nx_ == 0 || !cell_range(x0, x1, y0, y1, i0, i1, k0, k1) || (i1 - i0 + 1) * (k1 - k0 + 1) > 16) {
-      for (std::size_t e = 0; e < N; ++e) out.push_back(static_cast<std::uint32_t>(e));
-      return;
-    }
-    for (long k = k0; k <= k1; ++k)
-      for (long i = i0; i <= i1; ++i) {
-        const std::size_t c = static_cast<std::size_t>(k * nx_ + i);
-        out.insert(out.end(), list_.begin() + start_[c], list_.begin() + start_[c + 1]);
+    for (std::size_t k = 0; k < blocks_.size(); ++k) {
+      const Box2& bb = blocks_[k];
+      if (x1 < bb.lo.x() || x0 > bb.hi.x() || y1 < bb.lo.y() || y0 > bb.hi.y()) continue;
+      const std::size_t e1 = std::min(N, (k + 1) * kBlock);
+      for (std::size_t e = k * kBlock; e < e1; ++e) {
+        const Vec2& p = D_[e];
+        const Vec2& q = D_[e + 1 == N ? 0 : e + 1];
+        if (std::max(p.x(), q.x()) + 2e-6 < x0 || std::min(p.x(), q.x()) - 2e-6 > x1 ||
+            std::max(p.y(), q.y()) + 2e-6 < y0 || std::min(p.y(), q.y()) - 2e-6 > y1)
+          continue;
+        out.push_back(static_cast<std::uint32_t>(e));
       }
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
+    }
   }
 
  private:
-  // clamps the box's cell range to the grid; false if it misses the grid
-  bool cell_range(double x0, double x1, double y0, double y1, long& i0, long& i1, long& k0,
-                  long& k1) const {
-    i0 = std::max(0L, static_cast<long>(std::floor((x0 - box_.lo.x()) / h_)));
-    i1 = std::min(nx_ - 1, static_cast<long>(std::floor((x1 - box_.lo.x()) / h_)));
-    k0 = std::max(0L, static_cast<long>(std::floor((y0 - box_.lo.y()) / h_)));
-    k1 = std::min(ny_ - 1, static_cast<long>(std::floor((y1 - box_.lo.y()) / h_)));
-    return i0 <= i1 && k0 <= k1;
-  }
+  static constexpr std::size_t kBlock = 8;
 
   // min over lambda in [0, 1] of |p - c(lambda)| - r(lambda) (convex in lambda)
   double shape_distance(const Vec2& p) const {
@@ -169,9 +144,7 @@ class WedgeIndex {
   Vec2 c1_{0, 0}, c2_{0, 0};
   double r1_ = 0, r2_ = 0, rmin_ = 0, sagitta_ = 0;
   Box2 box_;
-  double h_ = 1;
-  long nx_ = 0, ny_ = 0;
-  std::vector<std::uint32_t> start_, list_;
+  std::vector<Box2>& blocks_;   // the box of each run of kBlock edges, inflated by 2e-6 m
 };
 
 struct Crossing {
@@ -182,11 +155,9 @@ struct Crossing {
   bool entering;
 };
 
-}  // namespace
-
-std::vector<Vec2> wedge_polygon(const Vec2& c1, double r1, const Vec2& c2, double r2,
-                                double spacing) {
-  std::vector<Vec2> out;
+void fill_wedge_polygon(std::vector<Vec2>& out, const Vec2& c1, double r1, const Vec2& c2,
+                        double r2, double spacing) {
+  out.clear();
   const double pi = std::numbers::pi;
   const double dist = (c2 - c1).norm();
   if (dist < spacing || dist + std::min(r1, r2) <= std::max(r1, r2)) {
@@ -194,7 +165,7 @@ std::vector<Vec2> wedge_polygon(const Vec2& c1, double r1, const Vec2& c2, doubl
     double r = std::max(r1, r2);
     if (dist < spacing) { c = 0.5 * (c1 + c2); r = std::max(r1, r2) + 0.5 * dist; }
     append_arc(out, c, r, 0.0, 2 * pi, spacing);
-    return out;
+    return;
   }
   const Vec2 u = (c2 - c1) / dist;
   const double au = std::atan2(u.y(), u.x());
@@ -206,6 +177,14 @@ std::vector<Vec2> wedge_polygon(const Vec2& c1, double r1, const Vec2& c2, doubl
   append_line(out, on(c2, r2, au + g), on(c1, r1, au + g), spacing);
   append_arc(out, c1, r1, au + g, 2 * pi - 2 * g, spacing);
   append_line(out, on(c1, r1, au - g), on(c2, r2, au - g), spacing);
+}
+
+}  // namespace
+
+std::vector<Vec2> wedge_polygon(const Vec2& c1, double r1, const Vec2& c2, double r2,
+                                double spacing) {
+  std::vector<Vec2> out;
+  fill_wedge_polygon(out, c1, r1, c2, r2, spacing);
   return out;
 }
 
@@ -220,14 +199,25 @@ struct SeqItem {
   Vec2 p;
 };
 
+/// remove_wedge's buffers, kept from break to break (one set per thread).
+struct WedgeScratch {
+  std::vector<Vec2> D, old_path, new_path, outline;
+  std::vector<Box2> blocks;
+  std::vector<NodeId> cand, hits, back, fwd, win, kept;
+  std::vector<std::uint32_t> near_edges;
+  std::vector<Crossing> xs;
+  std::vector<SeqItem> seq;
+};
+
 /// The edge segments that touch the wedge D (its box through the edge's
 /// broadphase, then the exact test), sorted by id (for membership tests).
-std::vector<NodeId> segments_in_wedge(const IceEdge& edge, const WedgeIndex& index, const std::vector<Vec2>& D,
-                                      const Box2& dbox) {
+/// (The broadphase's order does not matter: the hits are sorted.)
+void segments_in_wedge(const IceEdge& edge, const WedgeIndex& index, const std::vector<Vec2>& D,
+                       const Box2& dbox, WedgeScratch& sc) {
   const std::size_t N = D.size();
-  std::vector<std::uint32_t> near_edges;
-  std::vector<NodeId> cand;
-  edge.query_segments(dbox, cand);
+  std::vector<std::uint32_t>& near_edges = sc.near_edges;
+  std::vector<NodeId>& cand = sc.cand;
+  edge.query_segments_unsorted(dbox, cand);
   auto seg_hits_D = [&](NodeId id) {
     const NodeId nx = edge.next(id);
     if (nx == IceEdge::kNone) return false;
@@ -242,11 +232,11 @@ std::vector<NodeId> segments_in_wedge(const IceEdge& edge, const WedgeIndex& ind
     }
     return false;
   };
-  std::vector<NodeId> hits;
+  std::vector<NodeId>& hits = sc.hits;
+  hits.clear();
   for (NodeId id : cand)
     if (seg_hits_D(id)) hits.push_back(id);
   std::sort(hits.begin(), hits.end());
-  return hits;
 }
 
 bool is_hit(const std::vector<NodeId>& hits, NodeId id) { return std::binary_search(hits.begin(), hits.end(), id); }
@@ -254,9 +244,13 @@ bool is_hit(const std::vector<NodeId>& hits, NodeId id) { return std::binary_sea
 /// The window: the nodes from start walked both ways until every hit
 /// segment is inside it, and one node more each side (so that both ends lie
 /// outside D).  A hit the walk could not reach counts a far conflict.
-std::vector<NodeId> wedge_window(const IceEdge& edge, NodeId start, const std::vector<NodeId>& hits,
-                                 std::size_t* far_conflicts) {
-  std::vector<NodeId> back, fwd;  // back: nodes before start (nearest first)
+/// Into sc.win.
+void wedge_window(const IceEdge& edge, NodeId start, const std::vector<NodeId>& hits,
+                  std::size_t* far_conflicts, WedgeScratch& sc) {
+  std::vector<NodeId>& back = sc.back;  // nodes before start (nearest first)
+  std::vector<NodeId>& fwd = sc.fwd;
+  back.clear();
+  fwd.clear();
   std::size_t found = is_hit(hits, start) ? 1 : 0;
   NodeId b = start, f = start;
   for (std::size_t step = 0; step < kWalkLimit && found < hits.size(); ++step) {
@@ -268,19 +262,21 @@ std::vector<NodeId> wedge_window(const IceEdge& edge, NodeId start, const std::v
   if (found < hits.size() && far_conflicts) ++*far_conflicts;
   if (edge.prev(b) != IceEdge::kNone) back.push_back(edge.prev(b));
   if (edge.next(f) != IceEdge::kNone) fwd.push_back(edge.next(f));
-  std::vector<NodeId> win(back.rbegin(), back.rend());
+  std::vector<NodeId>& win = sc.win;
+  win.assign(back.rbegin(), back.rend());
   win.push_back(start);
   win.insert(win.end(), fwd.begin(), fwd.end());
-  return win;
 }
 
-/// The crossings of the window's hit segments with D's boundary, in edge order.
-std::vector<Crossing> boundary_crossings(const IceEdge& edge, const std::vector<NodeId>& win,
-                                         const std::vector<NodeId>& hits, const WedgeIndex& index,
-                                         const std::vector<Vec2>& D) {
+/// The crossings of the window's hit segments with D's boundary, in edge
+/// order, into sc.xs.
+void boundary_crossings(const IceEdge& edge, const std::vector<NodeId>& win,
+                        const std::vector<NodeId>& hits, const WedgeIndex& index,
+                        const std::vector<Vec2>& D, WedgeScratch& sc) {
   const std::size_t N = D.size();
-  std::vector<std::uint32_t> near_edges;
-  std::vector<Crossing> xs;
+  std::vector<std::uint32_t>& near_edges = sc.near_edges;
+  std::vector<Crossing>& xs = sc.xs;
+  xs.clear();
   for (std::size_t i = 0; i + 1 < win.size(); ++i) {
     if (!is_hit(hits, win[i])) continue;
     const Vec2 a = edge.position(win[i]), bb = edge.position(win[i + 1]);
@@ -300,7 +296,6 @@ std::vector<Crossing> boundary_crossings(const IceEdge& edge, const std::vector<
   std::sort(xs.begin(), xs.end(), [](const Crossing& x, const Crossing& y) {
     return x.seg != y.seg ? x.seg < y.seg : x.t < y.t;
   });
-  return xs;
 }
 
 /// The new sequence through the window: kept nodes, and between each entry
@@ -379,20 +374,21 @@ bool new_sequence(const IceEdge& edge, const std::vector<NodeId>& win, const std
 }
 
 /// The area between the old and the new path (the piece broken off), and its outline.
-double piece_area(const std::vector<Vec2>& old_path, const std::vector<Vec2>& new_path, std::vector<Vec2>* piece) {
-  std::vector<Vec2> outline = old_path;
+double piece_area(const std::vector<Vec2>& old_path, const std::vector<Vec2>& new_path,
+                  std::vector<Vec2>& outline) {
+  outline.assign(old_path.begin(), old_path.end());
   for (std::size_t i = new_path.size() - 1; i-- > 1;) outline.push_back(new_path[i]);
   double twice = 0;
   for (std::size_t i = 0; i < outline.size(); ++i)
     twice += cross(outline[i], outline[(i + 1) % outline.size()]);
-  if (piece) *piece = outline;
   return 0.5 * std::abs(twice);
 }
 
 
 /// Applies the new sequence: erases the window nodes not kept, inserts the new points in order.
-void apply_sequence(IceEdge& edge, const std::vector<NodeId>& win, const std::vector<SeqItem>& seq) {
-  std::vector<NodeId> kept;
+void apply_sequence(IceEdge& edge, const std::vector<NodeId>& win, const std::vector<SeqItem>& seq,
+                    std::vector<NodeId>& kept) {
+  kept.clear();
   for (const SeqItem& it : seq)
     if (it.id != IceEdge::kNone) kept.push_back(it.id);
   std::sort(kept.begin(), kept.end());
@@ -410,25 +406,30 @@ void apply_sequence(IceEdge& edge, const std::vector<NodeId>& win, const std::ve
 double remove_wedge(IceEdge& edge, IceEdge::NodeId start, const Vec2& c1, double r1,
                     const Vec2& c2, double r2, std::vector<Vec2>* piece,
                     std::size_t* far_conflicts) {
+  thread_local WedgeScratch sc;
   // the wedge as a polygon D, and its index
-  const std::vector<Vec2> D = wedge_polygon(c1, r1, c2, r2, edge.spacing());
+  fill_wedge_polygon(sc.D, c1, r1, c2, r2, edge.spacing());
+  const std::vector<Vec2>& D = sc.D;
   Box2 dbox;
   for (const Vec2& p : D) dbox.expand(p);
-  const WedgeIndex index(D, c1, r1, c2, r2, edge.spacing());
+  const WedgeIndex index(D, c1, r1, c2, r2, edge.spacing(), sc.blocks);
   // the edge segments it touches, and the window of the edge around them
-  const std::vector<NodeId> hits = segments_in_wedge(edge, index, D, dbox);
+  segments_in_wedge(edge, index, D, dbox, sc);
+  const std::vector<NodeId>& hits = sc.hits;
   if (hits.empty()) return 0;
-  const std::vector<NodeId> win = wedge_window(edge, start, hits, far_conflicts);
+  wedge_window(edge, start, hits, far_conflicts, sc);
+  const std::vector<NodeId>& win = sc.win;
   if (index.inside(edge.position(win.front())) || index.inside(edge.position(win.back())))
     return 0;  // the edge ends inside the wedge: leave it (cannot happen far from the ends)
   // where the window crosses D's boundary, and the edge that replaces it
-  const std::vector<Crossing> xs = boundary_crossings(edge, win, hits, index, D);
-  if (xs.empty()) return 0;
-  std::vector<SeqItem> seq;
-  std::vector<Vec2> old_path, new_path;
-  if (!new_sequence(edge, win, xs, D, seq, old_path, new_path)) return 0;
-  const double area = piece_area(old_path, new_path, piece);
-  apply_sequence(edge, win, seq);
+  boundary_crossings(edge, win, hits, index, D, sc);
+  if (sc.xs.empty()) return 0;
+  sc.seq.clear();
+  sc.old_path.clear();
+  sc.new_path.clear();
+  if (!new_sequence(edge, win, sc.xs, D, sc.seq, sc.old_path, sc.new_path)) return 0;
+  const double area = piece_area(sc.old_path, sc.new_path, piece ? *piece : sc.outline);
+  apply_sequence(edge, win, sc.seq, sc.kept);
   return area;
 }
 
