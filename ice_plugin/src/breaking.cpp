@@ -47,15 +47,16 @@ void append_line(std::vector<Vec2>& out, const Vec2& a, const Vec2& b, double sp
 //    box (inflated by 1e-6 m) meets the box of a -> b (inflated likewise):
 //    the only ones an exact intersection test can find crossing it.  D's
 //    edges are grouped in runs of kBlock consecutive ones, each run boxed
-//    (neighbours along D are neighbours in space); a query tests the boxes
-//    of the runs, then of the edges of the runs it meets.  Tested in
+//    (neighbours along D are neighbours in space), and the runs in groups
+//    of kGroup, boxed; a query tests the boxes of the groups, then of the
+//    runs of the groups it meets, then of the edges of those runs.  Tested in
 //    ascending order, they give the crossings in the plain loop's order.
 class WedgeIndex {
  public:
-  // (`blocks`: storage for the runs' boxes, reused from call to call)
+  // (`blocks`, `groups`: storage for the boxes, reused from call to call)
   WedgeIndex(const std::vector<Vec2>& D, const Vec2& c1, double r1, const Vec2& c2, double r2,
-             double spacing, std::vector<Box2>& blocks)
-      : D_(D), blocks_(blocks) {
+             double spacing, std::vector<Box2>& blocks, std::vector<Box2>& groups)
+      : D_(D), blocks_(blocks), groups_(groups) {
     const double dist = (c2 - c1).norm();
     if (dist < spacing || dist + std::min(r1, r2) <= std::max(r1, r2)) {
       // the one circle of wedge_polygon
@@ -82,7 +83,14 @@ class WedgeIndex {
       bb.expand(p);
       bb.expand(q);
     }
-    for (Box2& bb : blocks_) bb.inflate(2e-6);
+    groups_.assign((blocks_.size() + kGroup - 1) / kGroup, Box2{});
+    for (std::size_t k = 0; k < blocks_.size(); ++k) {
+      Box2& bb = blocks_[k];
+      bb.inflate(2e-6);
+      Box2& g = groups_[k / kGroup];
+      g.expand(bb.lo);
+      g.expand(bb.hi);
+    }
     // sagitta of a chord of length L on a circle of radius r: <= L^2 / (4 r)
     sagitta_ = lmax * lmax / (4 * rmin_) + 1e-9;
     certified_ = lmin >= 1e-3 && rmin_ > 0;
@@ -107,23 +115,29 @@ class WedgeIndex {
     const double x0 = std::min(a.x(), b.x()) - 1e-6, x1 = std::max(a.x(), b.x()) + 1e-6;
     const double y0 = std::min(a.y(), b.y()) - 1e-6, y1 = std::max(a.y(), b.y()) + 1e-6;
     if (x1 < box_.lo.x() || x0 > box_.hi.x() || y1 < box_.lo.y() || y0 > box_.hi.y()) return;
-    for (std::size_t k = 0; k < blocks_.size(); ++k) {
-      const Box2& bb = blocks_[k];
-      if (x1 < bb.lo.x() || x0 > bb.hi.x() || y1 < bb.lo.y() || y0 > bb.hi.y()) continue;
-      const std::size_t e1 = std::min(N, (k + 1) * kBlock);
-      for (std::size_t e = k * kBlock; e < e1; ++e) {
-        const Vec2& p = D_[e];
-        const Vec2& q = D_[e + 1 == N ? 0 : e + 1];
-        if (std::max(p.x(), q.x()) + 2e-6 < x0 || std::min(p.x(), q.x()) - 2e-6 > x1 ||
-            std::max(p.y(), q.y()) + 2e-6 < y0 || std::min(p.y(), q.y()) - 2e-6 > y1)
-          continue;
-        out.push_back(static_cast<std::uint32_t>(e));
+    auto misses = [&](const Box2& bb) {
+      return x1 < bb.lo.x() || x0 > bb.hi.x() || y1 < bb.lo.y() || y0 > bb.hi.y();
+    };
+    for (std::size_t g = 0; g < groups_.size(); ++g) {
+      if (misses(groups_[g])) continue;
+      const std::size_t k1 = std::min(blocks_.size(), (g + 1) * kGroup);
+      for (std::size_t k = g * kGroup; k < k1; ++k) {
+        if (misses(blocks_[k])) continue;
+        const std::size_t e1 = std::min(N, (k + 1) * kBlock);
+        for (std::size_t e = k * kBlock; e < e1; ++e) {
+          const Vec2& p = D_[e];
+          const Vec2& q = D_[e + 1 == N ? 0 : e + 1];
+          if (std::max(p.x(), q.x()) + 2e-6 < x0 || std::min(p.x(), q.x()) - 2e-6 > x1 ||
+              std::max(p.y(), q.y()) + 2e-6 < y0 || std::min(p.y(), q.y()) - 2e-6 > y1)
+            continue;
+          out.push_back(static_cast<std::uint32_t>(e));
+        }
       }
     }
   }
 
  private:
-  static constexpr std::size_t kBlock = 8;
+  static constexpr std::size_t kBlock = 8, kGroup = 8;   // edges a run, runs a group
 
   // min over lambda in [0, 1] of |p - c(lambda)| - r(lambda) (convex in lambda)
   double shape_distance(const Vec2& p) const {
@@ -145,6 +159,7 @@ class WedgeIndex {
   double r1_ = 0, r2_ = 0, rmin_ = 0, sagitta_ = 0;
   Box2 box_;
   std::vector<Box2>& blocks_;   // the box of each run of kBlock edges, inflated by 2e-6 m
+  std::vector<Box2>& groups_;   // the box of each kGroup runs' boxes
 };
 
 struct Crossing {
@@ -202,7 +217,7 @@ struct SeqItem {
 /// remove_wedge's buffers, kept from break to break (one set per thread).
 struct WedgeScratch {
   std::vector<Vec2> D, old_path, new_path, outline;
-  std::vector<Box2> blocks;
+  std::vector<Box2> blocks, groups;
   std::vector<NodeId> cand, hits, back, fwd, win, kept;
   std::vector<std::uint32_t> near_edges;
   std::vector<Crossing> xs;
@@ -412,7 +427,7 @@ double remove_wedge(IceEdge& edge, IceEdge::NodeId start, const Vec2& c1, double
   const std::vector<Vec2>& D = sc.D;
   Box2 dbox;
   for (const Vec2& p : D) dbox.expand(p);
-  const WedgeIndex index(D, c1, r1, c2, r2, edge.spacing(), sc.blocks);
+  const WedgeIndex index(D, c1, r1, c2, r2, edge.spacing(), sc.blocks, sc.groups);
   // the edge segments it touches, and the window of the edge around them
   segments_in_wedge(edge, index, D, dbox, sc);
   const std::vector<NodeId>& hits = sc.hits;
