@@ -29,10 +29,27 @@ struct IceEdge::Index {
     std::uint32_t count = 0;
     std::uint32_t longs = 0;     // segments of it longer than 1.5 spacing (refine()'s work)
     btDbvtNode* leaf = nullptr;  // box of the chunk's segments (node -> next)
+    bool dirty = false;          // its leaf's box is to become `pending` (flush())
+    btDbvtVolume pending;
   };
   btDbvt tree;                        // one leaf per chunk
   std::vector<Chunk> chunks;
   std::vector<std::uint32_t> free_chunks;
+  std::vector<std::uint32_t> dirty;   // chunks whose box grew since the last flush(), in order
+
+  // The boxes that grew are put into the tree here, each once, however many
+  // times it grew since: a leaf's box is what it would have been had each
+  // growth been put in at once (the same merges in the same order), only
+  // the tree's inner nodes differ (queries see the same leaves).
+  void flush() {
+    for (const std::uint32_t c : dirty) {
+      Chunk& ch = chunks[c];
+      if (!ch.dirty) continue;   // (emptied, or boxed exactly, since)
+      ch.dirty = false;
+      tree.update(ch.leaf, ch.pending);
+    }
+    dirty.clear();
+  }
 
   // Leaves added one by one along a growing channel make the tree a comb
   // (depth ~ leaves / 10 was measured); it is rebuilt top-down once a
@@ -45,6 +62,7 @@ struct IceEdge::Index {
     ++added;
     const std::size_t n = static_cast<std::size_t>(tree.m_leaves);
     if (added < 64 || 4 * added < n) return;
+    flush();
     tree.optimizeTopDown(4);   // (keeps the leaf nodes: Chunk::leaf stays valid)
     added = 0;
   }
@@ -144,6 +162,7 @@ void IceEdge::build_index() {
     ch.leaf = index_->tree.insert(volume_of(b), as_data(c));
   }
   for (NodeId k = head_; k != kNone; k = nodes_[k].next) touch(k);
+  index_->flush();
 }
 
 IceEdge::NodeId IceEdge::alloc(const Vec2& p) {
@@ -200,11 +219,16 @@ void IceEdge::touch(NodeId id) {
   b.expand(nodes_[nx].p);
   b.inflate(kLeafMargin);
   const btDbvtVolume v = volume_of(b);
-  if (ch.leaf->volume.Contain(v)) return;
+  const btDbvtVolume& now = ch.dirty ? ch.pending : ch.leaf->volume;
+  if (now.Contain(v)) return;
   b.inflate(kLeafFat);
   btDbvtVolume grown;
-  Merge(ch.leaf->volume, volume_of(b), grown);
-  index_->tree.update(ch.leaf, grown);
+  Merge(now, volume_of(b), grown);
+  ch.pending = grown;   // into the tree at the next flush()
+  if (!ch.dirty) {
+    ch.dirty = true;
+    index_->dirty.push_back(node.chunk);
+  }
 }
 
 void IceEdge::query_segments(const Box2& box, const std::function<void(NodeId)>& f) const {
@@ -221,6 +245,7 @@ void IceEdge::query_segments(const Box2& box, std::vector<NodeId>& out) const {
 
 void IceEdge::query_segments_unsorted(const Box2& box, std::vector<NodeId>& out) const {
   out.clear();
+  index_->flush();
   // the chunks the box meets, then their segments whose box (inflated by
   // the margin, in double) meets it
   struct Collector : btDbvt::ICollide {
@@ -266,6 +291,7 @@ std::size_t IceEdge::refine(const Box2& box) {
   std::vector<NodeId> segs;
   col.edge = this;
   col.out = &segs;
+  index_->flush();
   if (!index_->tree.m_root) return 0;
   index_->tree.collideTV(index_->tree.m_root, volume_of(box), col);
   if (segs.empty()) return 0;
@@ -305,6 +331,7 @@ std::size_t IceEdge::refine(const Box2& box) {
       ++added;
     }
   }
+  index_->flush();
   return added;
 }
 
@@ -352,6 +379,7 @@ IceEdge::NodeId IceEdge::insert_after(NodeId id, const Vec2& p) {
     ba.inflate(kLeafMargin + kLeafFat);
     bb.inflate(kLeafMargin + kLeafFat);
     btDbvtVolume va = volume_of(ba);
+    a1.dirty = false;   // (its growth since the last flush is replaced)
     index_->tree.update(a1.leaf, va);
     b2.leaf = index_->tree.insert(volume_of(bb), as_data(c2));
     index_->grew();
@@ -403,6 +431,7 @@ void IceEdge::move(NodeId id, const Vec2& p) {
 }
 
 void IceEdge::release_freed() {
+  index_->flush();
   // reuse in a deterministic order (ids and keys alike)
   std::sort(pending_free_.begin(), pending_free_.end(), std::greater<>());
   free_.insert(free_.end(), pending_free_.begin(), pending_free_.end());
@@ -464,10 +493,12 @@ std::size_t IceEdge::forget_far(const Vec2& centre, double keep_distance, double
     for (std::size_t i = 0; i + 1 < run.size(); ++i)
       if (keep[i]) touch(run[i]);
   }
+  index_->flush();
   return removed;
 }
 
 int IceEdge::index_depth() const {
+  index_->flush();
   return index_->tree.m_root ? btDbvt::maxdepth(index_->tree.m_root) : 0;
 }
 

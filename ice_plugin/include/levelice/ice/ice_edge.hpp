@@ -15,6 +15,9 @@
 // chunks it meets.  The ice near the hull is found in O(log n + k) however
 // long the channel behind the ship grows.  Each chunk counts its segments
 // longer than 1.5 spacing, so refine() looks only into chunks that have some.
+// A chunk whose box must grow keeps the grown box aside until the tree is
+// next read (a query, refine(), forget_far(), release_freed()): a break's
+// erasures and insertions move each leaf once, not at every edit.
 //
 // Order keys: every node carries a key, the id the pool would have given it
 // had no node ever been forgotten (forget_far()); orders that results
