@@ -108,6 +108,27 @@ class WedgeIndex {
     return inside_convex(D_, p);
   }
 
+  // True when the segment a -> b is certainly outside D, by more than
+  // 1e-6 m: f is 1-Lipschitz (a minimum of distances less radii), every
+  // point of a -> b is within half its length of a or of b, so with f above
+  // that half plus 1e-6 m at both ends the segment stays that far outside S,
+  // which holds D: no edge test of D can find it crossing.
+  bool misses(const Vec2& a, const Vec2& b) const {
+    if (!certified_) return false;
+    const double half = 0.5 * (b - a).norm() + 1e-6;
+    return shape_distance(a) > half && shape_distance(b) > half;
+  }
+
+  // True when p is certainly inside D by more than 1e-6 m (inside()'s
+  // second bound).  D is convex: a segment with both ends so is inside D by
+  // as much all along, and no edge test of D can find it crossing.
+  bool deep_inside(const Vec2& p) const {
+    if (!certified_) return false;
+    if (p.x() < box_.lo.x() || p.x() > box_.hi.x() || p.y() < box_.lo.y() || p.y() > box_.hi.y())
+      return false;
+    return shape_distance(p) < -(sagitta_ + 1e-6);
+  }
+
   // the candidate edges for a -> b, ascending, into `out`
   void edges(const Vec2& a, const Vec2& b, std::vector<std::uint32_t>& out) const {
     out.clear();
@@ -238,6 +259,7 @@ void segments_in_wedge(const IceEdge& edge, const WedgeIndex& index, const std::
     if (nx == IceEdge::kNone) return false;
     const Vec2 a = edge.position(id), b = edge.position(nx);
     if (index.inside(a) || index.inside(b)) return true;
+    if (index.misses(a, b)) return false;
     index.edges(a, b, near_edges);
     for (std::uint32_t e : near_edges) {
       const Vec2 p = D[e], q = D[(e + 1) % N];
@@ -295,6 +317,7 @@ void boundary_crossings(const IceEdge& edge, const std::vector<NodeId>& win,
   for (std::size_t i = 0; i + 1 < win.size(); ++i) {
     if (!is_hit(hits, win[i])) continue;
     const Vec2 a = edge.position(win[i]), bb = edge.position(win[i + 1]);
+    if (index.deep_inside(a) && index.deep_inside(bb)) continue;   // (no crossing)
     const Vec2 d = bb - a;
     index.edges(a, bb, near_edges);
     for (std::uint32_t e : near_edges) {
