@@ -72,14 +72,16 @@ struct ZoneAccumulator {
   static constexpr std::size_t kFixed = 48;
   std::array<SegmentAccumulator, kFixed> fixed;
   std::size_t n = 0;
+  std::size_t last = 0;   // the fixed entry found last (consecutive pieces share segments)
   std::vector<SegmentAccumulator> extra;
-  void clear() { n = 0; extra.clear(); }
+  void clear() { n = 0; last = 0; extra.clear(); }
   SegmentAccumulator& at(std::size_t j) {
+    if (last < n && fixed[last].segment == j) return fixed[last];   // (segments are distinct)
     for (std::size_t i = 0; i < n; ++i)
-      if (fixed[i].segment == j) return fixed[i];
+      if (fixed[i].segment == j) { last = i; return fixed[i]; }
     for (auto& a : extra)
       if (a.segment == j) return a;
-    if (n < kFixed) { fixed[n] = SegmentAccumulator{j}; return fixed[n++]; }
+    if (n < kFixed) { fixed[n] = SegmentAccumulator{j}; last = n; return fixed[n++]; }
     extra.push_back({j});
     return extra.back();
   }
