@@ -241,13 +241,25 @@ struct WedgeScratch {
   std::vector<Box2> blocks, groups;
   std::vector<NodeId> cand, hits, back, fwd, win, kept;
   std::vector<std::uint32_t> near_edges;
+  // set membership by node id: mark[id] == stamp (the hits, then the kept nodes)
+  std::vector<std::uint32_t> mark;
+  std::uint32_t stamp = 0;
+  void mark_all(const std::vector<NodeId>& ids, std::size_t pool) {
+    if (mark.size() < pool) mark.resize(pool, 0);
+    if (++stamp == 0) {   // wrapped: start the stamps again
+      std::fill(mark.begin(), mark.end(), 0);
+      stamp = 1;
+    }
+    for (NodeId id : ids) mark[id] = stamp;
+  }
+  bool marked(NodeId id) const { return mark[id] == stamp; }
   std::vector<Crossing> xs;
   std::vector<SeqItem> seq;
 };
 
 /// The edge segments that touch the wedge D (its box through the edge's
-/// broadphase, then the exact test), sorted by id (for membership tests).
-/// (The broadphase's order does not matter: the hits are sorted.)
+/// broadphase, then the exact test), marked in sc (for membership tests).
+/// (The broadphase's order does not matter: only the set is used.)
 void segments_in_wedge(const IceEdge& edge, const WedgeIndex& index, const std::vector<Vec2>& D,
                        const Box2& dbox, WedgeScratch& sc) {
   const std::size_t N = D.size();
@@ -273,10 +285,8 @@ void segments_in_wedge(const IceEdge& edge, const WedgeIndex& index, const std::
   hits.clear();
   for (NodeId id : cand)
     if (seg_hits_D(id)) hits.push_back(id);
-  std::sort(hits.begin(), hits.end());
+  sc.mark_all(hits, edge.pool_size());
 }
-
-bool is_hit(const std::vector<NodeId>& hits, NodeId id) { return std::binary_search(hits.begin(), hits.end(), id); }
 
 /// The window: the nodes from start walked both ways until every hit
 /// segment is inside it, and one node more each side (so that both ends lie
@@ -284,17 +294,18 @@ bool is_hit(const std::vector<NodeId>& hits, NodeId id) { return std::binary_sea
 /// Into sc.win.
 void wedge_window(const IceEdge& edge, NodeId start, const std::vector<NodeId>& hits,
                   std::size_t* far_conflicts, WedgeScratch& sc) {
+  auto is_hit = [&](NodeId id) { return sc.marked(id); };
   std::vector<NodeId>& back = sc.back;  // nodes before start (nearest first)
   std::vector<NodeId>& fwd = sc.fwd;
   back.clear();
   fwd.clear();
-  std::size_t found = is_hit(hits, start) ? 1 : 0;
+  std::size_t found = is_hit(start) ? 1 : 0;
   NodeId b = start, f = start;
   for (std::size_t step = 0; step < kWalkLimit && found < hits.size(); ++step) {
     const NodeId pb = edge.prev(b), nf = edge.next(f);
     if (pb == IceEdge::kNone && nf == IceEdge::kNone) break;
-    if (pb != IceEdge::kNone) { b = pb; back.push_back(b); if (is_hit(hits, b)) ++found; }
-    if (nf != IceEdge::kNone) { f = nf; fwd.push_back(f); if (is_hit(hits, f)) ++found; }
+    if (pb != IceEdge::kNone) { b = pb; back.push_back(b); if (is_hit(b)) ++found; }
+    if (nf != IceEdge::kNone) { f = nf; fwd.push_back(f); if (is_hit(f)) ++found; }
   }
   if (found < hits.size() && far_conflicts) ++*far_conflicts;
   if (edge.prev(b) != IceEdge::kNone) back.push_back(edge.prev(b));
@@ -308,14 +319,13 @@ void wedge_window(const IceEdge& edge, NodeId start, const std::vector<NodeId>& 
 /// The crossings of the window's hit segments with D's boundary, in edge
 /// order, into sc.xs.
 void boundary_crossings(const IceEdge& edge, const std::vector<NodeId>& win,
-                        const std::vector<NodeId>& hits, const WedgeIndex& index,
-                        const std::vector<Vec2>& D, WedgeScratch& sc) {
+                        const WedgeIndex& index, const std::vector<Vec2>& D, WedgeScratch& sc) {
   const std::size_t N = D.size();
   std::vector<std::uint32_t>& near_edges = sc.near_edges;
   std::vector<Crossing>& xs = sc.xs;
   xs.clear();
   for (std::size_t i = 0; i + 1 < win.size(); ++i) {
-    if (!is_hit(hits, win[i])) continue;
+    if (!sc.marked(win[i])) continue;   // (not a hit)
     const Vec2 a = edge.position(win[i]), bb = edge.position(win[i + 1]);
     if (index.deep_inside(a) && index.deep_inside(bb)) continue;   // (no crossing)
     const Vec2 d = bb - a;
@@ -425,13 +435,14 @@ double piece_area(const std::vector<Vec2>& old_path, const std::vector<Vec2>& ne
 
 /// Applies the new sequence: erases the window nodes not kept, inserts the new points in order.
 void apply_sequence(IceEdge& edge, const std::vector<NodeId>& win, const std::vector<SeqItem>& seq,
-                    std::vector<NodeId>& kept) {
+                    WedgeScratch& sc) {
+  std::vector<NodeId>& kept = sc.kept;
   kept.clear();
   for (const SeqItem& it : seq)
     if (it.id != IceEdge::kNone) kept.push_back(it.id);
-  std::sort(kept.begin(), kept.end());
+  sc.mark_all(kept, edge.pool_size());
   for (std::size_t i = 1; i + 1 < win.size(); ++i)
-    if (!std::binary_search(kept.begin(), kept.end(), win[i])) edge.erase(win[i]);
+    if (!sc.marked(win[i])) edge.erase(win[i]);
   NodeId last = win.front();
   for (std::size_t i = 1; i < seq.size(); ++i) {
     if (seq[i].id != IceEdge::kNone) last = seq[i].id;
@@ -460,14 +471,14 @@ double remove_wedge(IceEdge& edge, IceEdge::NodeId start, const Vec2& c1, double
   if (index.inside(edge.position(win.front())) || index.inside(edge.position(win.back())))
     return 0;  // the edge ends inside the wedge: leave it (cannot happen far from the ends)
   // where the window crosses D's boundary, and the edge that replaces it
-  boundary_crossings(edge, win, hits, index, D, sc);
+  boundary_crossings(edge, win, index, D, sc);
   if (sc.xs.empty()) return 0;
   sc.seq.clear();
   sc.old_path.clear();
   sc.new_path.clear();
   if (!new_sequence(edge, win, sc.xs, D, sc.seq, sc.old_path, sc.new_path)) return 0;
   const double area = piece_area(sc.old_path, sc.new_path, piece ? *piece : sc.outline);
-  apply_sequence(edge, win, sc.seq, sc.kept);
+  apply_sequence(edge, win, sc.seq, sc);
   return area;
 }
 
