@@ -483,16 +483,27 @@ double remove_wedge(IceEdge& edge, IceEdge::NodeId start, const Vec2& c1, double
 }
 
 std::size_t clear_crushed_ice(IceEdge& edge, const Hull& hull, const ContactSet& contacts,
-                              const Pose2& pose, const Twist2& nu, const Vec2& ice_velocity_E) {
+                              const Pose2& pose, const Twist2& nu, const Vec2& ice_velocity_E,
+                              const CommitMemos& memos) {
   const Vec2 v_ice_B = pose.rotate_to_body(ice_velocity_E);
   const PoseFrame fr(pose);
+  // Hull::contains and nearest_segment of node id at p_B, through its memos when there are
+  auto contains = [&](IceEdge::NodeId id, const Vec2& p_B) {
+    Hull::ContainsMemo* m = memos.contacts ? memos.contacts->contains_memo(id) : nullptr;
+    return m ? hull.contains(p_B, *m) : hull.contains(p_B);
+  };
+  auto nearest = [&](IceEdge::NodeId id, const Vec2& p_B) {
+    if (memos.loads && id < memos.loads->nodes.size())
+      return hull.nearest_segment(p_B, memos.loads->nodes[id]);
+    return hull.nearest_segment(p_B);
+  };
   std::vector<IceEdge::NodeId> moved_ids;
   for (const ContactZone& z : contacts.zones) {
     for (IceEdge::NodeId id : z.nodes) {
       if (!edge.alive(id)) continue;
       const Vec2 p_B = fr.to_body(edge.position(id));
-      if (!hull.contains(p_B)) continue;
-      const std::size_t j = hull.nearest_segment(p_B);
+      if (!contains(id, p_B)) continue;
+      const std::size_t j = nearest(id, p_B);
       const HullSegment& s = hull.segment(j);
       if ((nu.point_velocity(p_B) - v_ice_B).dot(s.n) > 0) continue;  // still pressing
       Vec2 q = hull.closest_boundary_point(p_B) + kClearOffset * s.n;
@@ -518,7 +529,7 @@ std::size_t clear_crushed_ice(IceEdge& edge, const Hull& hull, const ContactSet&
   const double perimeter = hull.perimeter();
   auto arc = [&](IceEdge::NodeId id) {
     const Vec2 p_B = fr.to_body(edge.position(id));
-    const std::size_t j = hull.nearest_segment(p_B);
+    const std::size_t j = nearest(id, p_B);
     const HullSegment& sg = hull.segment(j);
     return hull.arc_start(j) + std::clamp((p_B - sg.a).dot(sg.t), 0.0, sg.length);
   };
@@ -549,7 +560,7 @@ std::size_t clear_crushed_ice(IceEdge& edge, const Hull& hull, const ContactSet&
 CommitStats commit_step(IceEdge& edge, const Hull& hull,
                         const ContactSet& contacts, const IceLoads& loads, const Pose2& pose,
                         const Twist2& nu, double time, std::vector<BreakEvent>* events,
-                        const Vec2& ice_velocity_E) {
+                        const Vec2& ice_velocity_E, const CommitMemos& memos) {
   CommitStats st;
   for (std::size_t k = 0; k < contacts.zones.size(); ++k) {
     const ZoneLoad& zl = loads.zones[k];
@@ -579,7 +590,7 @@ CommitStats commit_step(IceEdge& edge, const Hull& hull,
     st.area_removed += ev.area;
     if (events) events->push_back(std::move(ev));
   }
-  st.cleared_nodes = clear_crushed_ice(edge, hull, contacts, pose, nu, ice_velocity_E);
+  st.cleared_nodes = clear_crushed_ice(edge, hull, contacts, pose, nu, ice_velocity_E, memos);
   edge.release_freed();
   return st;
 }

@@ -79,7 +79,7 @@ CommitStats IceSheet::commit(const Hull& hull, const IceEvaluation& eval, const 
                              const Twist2& nu, double time) {
   Clock::time_point t = start(timing_);
   const CommitStats st = commit_step(edge_, hull, eval.contacts, eval.loads, pose, nu, time,
-                                     &breaks_, drift_E);
+                                     &breaks_, drift_E, CommitMemos{&cache_, &memo_});
   cache_.follow(edge_, hull);
   edge_.clear_edit_log();
   lap(timing_, t, profile_.commit_s);

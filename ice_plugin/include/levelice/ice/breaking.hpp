@@ -51,10 +51,17 @@ struct CommitStats {
 /// Commits one step: breaks every zone whose FV >= Pf (loads from
 /// evaluate_icebreaking at the same pose and velocity), then clears crushed
 /// ice.  Appends the breaks to `events` (if given).
+/// The memos of the evaluations, for commit_step's hull tests of the same
+/// nodes (each may be null): a speed-up only, the same answers.
+struct CommitMemos {
+  ContactCache* contacts = nullptr;   ///< its per-node contains memos
+  LoadsMemo* loads = nullptr;         ///< its per-node nearest-segment memos
+};
+
 CommitStats commit_step(IceEdge& edge, const Hull& hull,
                         const ContactSet& contacts, const IceLoads& loads, const Pose2& pose,
                         const Twist2& nu, double time, std::vector<BreakEvent>* events,
-                        const Vec2& ice_velocity_E = Vec2::Zero());
+                        const Vec2& ice_velocity_E = Vec2::Zero(), const CommitMemos& memos = {});
 
 /// Removes the wedge D(first, Rf, last, Rl) from the ice (the break of one
 /// zone; exposed for tests).  `start` is a live edge node inside D.
@@ -69,6 +76,7 @@ std::vector<Vec2> wedge_polygon(const Vec2& first, double radius_first, const Ve
 
 /// Moves crushed-ice nodes that the hull no longer presses onto the waterline.
 std::size_t clear_crushed_ice(IceEdge& edge, const Hull& hull, const ContactSet& contacts,
-                              const Pose2& pose, const Twist2& nu, const Vec2& ice_velocity_E);
+                              const Pose2& pose, const Twist2& nu, const Vec2& ice_velocity_E,
+                              const CommitMemos& memos = {});
 
 }  // namespace levelice

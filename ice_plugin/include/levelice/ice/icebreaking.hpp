@@ -96,6 +96,12 @@ class ContactCache {
   long rebuilds() const { return rebuilds_; }
   long tested() const { return tested_; }   ///< nodes tested against the hull, in all
   long reordered() const { return reordered_; }   ///< searches that took the last one's key order
+  /// Node id's memo of its last Hull::contains test (null: none yet), for
+  /// other tests of the same node (Hull::contains(p, memo) answers as
+  /// Hull::contains(p): a speed-up only).
+  Hull::ContainsMemo* contains_memo(IceEdge::NodeId id) {
+    return id < contains_.size() ? &contains_[id] : nullptr;
+  }
 
  private:
   friend void find_contacts(const IceEdge&, const Hull&, const Pose2&, ContactCache&, ContactSet&);
