@@ -376,3 +376,85 @@ TEST_CASE("the contact cache's reused key order and the chords' kept sector widt
   CHECK(contacts > 10000);
   CHECK(cache.reordered() > compared / 4);      // the last order was taken often
 }
+
+TEST_CASE("the sheet's commit through the evaluations' memos edits the edge as the plain commit does",
+          "[breaking][fast]") {
+  const Hull hull = test::tor_viking_like_hull();
+  IceProperties ice;
+  ice.thickness = 0.5;
+  IceSheet sheet = IceSheet::straight(IceModel::make(ice, WaterProperties{}),
+                                      Vec2(hull.x_max() + 2.0, 0), 0.0, deg(10), 500.0, 0.1);
+  // a wavering course with a few evaluations per step (the memos warm up
+  // at poses near the commit's), committed by the sheet (CommitMemos) and,
+  // on a copy of the edge, by the plain commit_step
+  const double dt = 0.01;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> jitter(-2e-3, 2e-3);
+  std::size_t breaks = 0, cleared = 0, tested = 0;
+  long different = 0;
+  for (int k = 1; k <= 1000; ++k) {
+    const double t = k * dt;
+    const Pose2 pose{5.0 * t, 0.8 * std::sin(0.3 * t), 0.02 * std::sin(0.2 * t)};
+    const Twist2 nu{5.0, 0.24 * std::cos(0.3 * t), 0.004 * std::cos(0.2 * t)};
+    sheet.prepare(hull, pose, 2.0);
+    for (int it = 0; it < 2; ++it)
+      sheet.evaluate(hull, Pose2{pose.x + jitter(rng), pose.y + jitter(rng), pose.psi}, nu);
+    const IceEvaluation ev = sheet.evaluate(hull, pose, nu);
+    tested += ev.contacts.nodes_in_contact();   // (each tested by the clearing)
+    IceEdge plain = sheet.edge();   // (a copy keeps the node ids)
+    const CommitStats a = sheet.commit(hull, ev, pose, nu, t);
+    const CommitStats b = commit_step(plain, hull, ev.contacts, ev.loads, pose, nu, t, nullptr, sheet.drift_E);
+    sheet.take_breaks();
+    breaks += a.breaks;
+    cleared += a.cleared_nodes;
+    if (a.breaks != b.breaks || a.cleared_nodes != b.cleared_nodes || a.area_removed != b.area_removed ||
+        sheet.edge().polyline() != plain.polyline())
+      ++different;
+  }
+  INFO("breaks " << breaks << ", cleared " << cleared << ", zone nodes " << tested);
+  CHECK(different == 0);
+  CHECK(breaks > 50);
+  CHECK(cleared > 0);
+  CHECK(tested > 10000);
+}
+
+TEST_CASE("the broadphase finds every segment right after edits, before the grown boxes are flushed",
+          "[edge][fast]") {
+  IceEdge e(Vec2(0, -50), Vec2(0, 50), 0.1);
+  e.refine(Box2{Vec2(-1, -40), Vec2(1, 40)});
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  long checked = 0, wrong = 0;
+  for (int k = 0; k < 3000; ++k) {
+    std::vector<IceEdge::NodeId> ids;
+    for (IceEdge::NodeId id = e.head(); id != IceEdge::kNone; id = e.next(id)) ids.push_back(id);
+    // a burst of edits that push segments outwards (boxes grow), then a query
+    for (int m = 0; m < 5; ++m) {
+      const IceEdge::NodeId id = ids[1 + static_cast<std::size_t>(u(rng) * static_cast<double>(ids.size() - 3))];
+      if (!e.alive(id) || e.next(id) == IceEdge::kNone || e.next(id) == e.tail()) continue;
+      const double r = u(rng);
+      const Vec2 out(2.0 * (u(rng) - 0.5), 0.3 * (u(rng) - 0.5));
+      if (r < 0.5) e.insert_after(id, 0.5 * (e.position(id) + e.position(e.next(id))) + out);
+      else if (r < 0.7 && ids.size() > 10) e.erase(id);
+      else e.move(id, e.position(id) + out);
+    }
+    if (k % 40 == 0) e.release_freed();
+    const Vec2 c(4 * (u(rng) - 0.5), 90 * (u(rng) - 0.5));
+    Box2 box;
+    box.expand(c);
+    box.inflate(0.2 + 2 * u(rng));
+    std::vector<IceEdge::NodeId> got;
+    e.query_segments(box, got);
+    std::sort(got.begin(), got.end());
+    for (IceEdge::NodeId id = e.head(); e.next(id) != IceEdge::kNone; id = e.next(id)) {
+      Box2 s;
+      s.expand(e.position(id));
+      s.expand(e.position(e.next(id)));
+      if (!s.overlaps(box)) continue;
+      ++checked;
+      if (!std::binary_search(got.begin(), got.end(), id)) ++wrong;
+    }
+  }
+  CHECK(checked > 10000);
+  CHECK(wrong == 0);
+}
