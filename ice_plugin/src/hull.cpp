@@ -294,6 +294,11 @@ double Hull::last_crossing(const Vec2& p, const Vec2& q) const {
     for (const HullSegment& s : segments_) test(s, best_t);
     return best_t;
   }
+  if (i0 == i1 && k0 == k1) {   // one cell: its list holds each segment once
+    const std::size_t c = static_cast<std::size_t>(k0 * g.nx + i0);
+    for (std::uint32_t t = g.tstart[c]; t < g.tstart[c + 1]; ++t) test(segments_[g.tlist[t]], best_t);
+    return best_t;
+  }
   std::uint32_t seen[64];
   std::size_t nseen = 0;
   for (long k = k0; k <= k1; ++k)
