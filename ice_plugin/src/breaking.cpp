@@ -43,16 +43,20 @@ void append_line(std::vector<Vec2>& out, const Vec2& a, const Vec2& b, double sp
 //    f < -(sagitta + 1e-6) inside D by more than 1e-6 m: every edge test
 //    gives the same sign there, far beyond rounding.  Between the two (and
 //    when D has an edge shorter than 1 mm) the plain test over all edges runs.
-//  - edges(a, b) lists, ascending, the edges of D whose box (inflated by
-//    1e-6 m) meets the box of a -> b: the only ones an exact intersection
-//    test can find crossing it (a uniform grid of D's box; all edges for a
-//    long a -> b).  Tested in ascending order, they give the crossings in the
-//    plain loop's order.
+//  - edges(a, b) lists, ascending, edges of D that include every edge whose
+//    box (inflated by 1e-6 m) meets the box of a -> b (inflated likewise):
+//    the only ones an exact intersection test can find crossing it.  D's
+//    edges are grouped in runs of kBlock consecutive ones, each run boxed
+//    (neighbours along D are neighbours in space), and the runs in groups
+//    of kGroup, boxed; a query tests the boxes of the groups, then of the
+//    runs of the groups it meets, then of the edges of those runs.  Tested in
+//    ascending order, they give the crossings in the plain loop's order.
 class WedgeIndex {
  public:
+  // (`blocks`, `groups`: storage for the boxes, reused from call to call)
   WedgeIndex(const std::vector<Vec2>& D, const Vec2& c1, double r1, const Vec2& c2, double r2,
-             double spacing)
-      : D_(D) {
+             double spacing, std::vector<Box2>& blocks, std::vector<Box2>& groups)
+      : D_(D), blocks_(blocks), groups_(groups) {
     const double dist = (c2 - c1).norm();
     if (dist < spacing || dist + std::min(r1, r2) <= std::max(r1, r2)) {
       // the one circle of wedge_polygon
@@ -68,43 +72,29 @@ class WedgeIndex {
     const std::size_t N = D_.size();
     double lmax = 0, lmin = 1e300;
     for (const Vec2& p : D_) box_.expand(p);
+    blocks_.assign((N + kBlock - 1) / kBlock, Box2{});
     for (std::size_t e = 0; e < N; ++e) {
-      const double l = (D_[(e + 1) % N] - D_[e]).norm();
+      const Vec2& p = D_[e];
+      const Vec2& q = D_[(e + 1) % N];
+      const double l = (q - p).norm();
       lmax = std::max(lmax, l);
       lmin = std::min(lmin, l);
+      Box2& bb = blocks_[e / kBlock];
+      bb.expand(p);
+      bb.expand(q);
+    }
+    groups_.assign((blocks_.size() + kGroup - 1) / kGroup, Box2{});
+    for (std::size_t k = 0; k < blocks_.size(); ++k) {
+      Box2& bb = blocks_[k];
+      bb.inflate(2e-6);
+      Box2& g = groups_[k / kGroup];
+      g.expand(bb.lo);
+      g.expand(bb.hi);
     }
     // sagitta of a chord of length L on a circle of radius r: <= L^2 / (4 r)
     sagitta_ = lmax * lmax / (4 * rmin_) + 1e-9;
     certified_ = lmin >= 1e-3 && rmin_ > 0;
-    // edge grid, cells about two spacings wide
     box_.inflate(1e-6);
-    h_ = std::max(2 * spacing, 1e-3);
-    nx_ = std::max(1L, static_cast<long>(std::ceil((box_.hi.x() - box_.lo.x()) / h_)));
-    ny_ = std::max(1L, static_cast<long>(std::ceil((box_.hi.y() - box_.lo.y()) / h_)));
-    if (nx_ * ny_ > 40000) { nx_ = ny_ = 0; return; }   // (a huge wedge: plain loops)
-    start_.assign(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
-    auto cells = [&](std::size_t e, long& i0, long& i1, long& k0, long& k1) {
-      const Vec2& p = D_[e];
-      const Vec2& q = D_[(e + 1) % N];
-      cell_range(std::min(p.x(), q.x()) - 1e-6, std::max(p.x(), q.x()) + 1e-6,
-                 std::min(p.y(), q.y()) - 1e-6, std::max(p.y(), q.y()) + 1e-6, i0, i1, k0, k1);
-    };
-    for (std::size_t e = 0; e < N; ++e) {
-      long i0, i1, k0, k1;
-      cells(e, i0, i1, k0, k1);
-      for (long k = k0; k <= k1; ++k)
-        for (long i = i0; i <= i1; ++i) ++start_[static_cast<std::size_t>(k * nx_ + i) + 1];
-    }
-    for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
-    list_.resize(start_.back());
-    std::vector<std::uint32_t> at(start_.begin(), start_.end() - 1);
-    for (std::size_t e = 0; e < N; ++e) {   // ascending e in every cell
-      long i0, i1, k0, k1;
-      cells(e, i0, i1, k0, k1);
-      for (long k = k0; k <= k1; ++k)
-        for (long i = i0; i <= i1; ++i)
-          list_[at[static_cast<std::size_t>(k * nx_ + i)]++] = static_cast<std::uint32_t>(e);
-    }
   }
 
   bool inside(const Vec2& p) const {
@@ -118,6 +108,27 @@ class WedgeIndex {
     return inside_convex(D_, p);
   }
 
+  // True when the segment a -> b is certainly outside D, by more than
+  // 1e-6 m: f is 1-Lipschitz (a minimum of distances less radii), every
+  // point of a -> b is within half its length of a or of b, so with f above
+  // that half plus 1e-6 m at both ends the segment stays that far outside S,
+  // which holds D: no edge test of D can find it crossing.
+  bool misses(const Vec2& a, const Vec2& b) const {
+    if (!certified_) return false;
+    const double half = 0.5 * (b - a).norm() + 1e-6;
+    return shape_distance(a) > half && shape_distance(b) > half;
+  }
+
+  // True when p is certainly inside D by more than 1e-6 m (inside()'s
+  // second bound).  D is convex: a segment with both ends so is inside D by
+  // as much all along, and no edge test of D can find it crossing.
+  bool deep_inside(const Vec2& p) const {
+    if (!certified_) return false;
+    if (p.x() < box_.lo.x() || p.x() > box_.hi.x() || p.y() < box_.lo.y() || p.y() > box_.hi.y())
+      return false;
+    return shape_distance(p) < -(sagitta_ + 1e-6);
+  }
+
   // the candidate edges for a -> b, ascending, into `out`
   void edges(const Vec2& a, const Vec2& b, std::vector<std::uint32_t>& out) const {
     out.clear();
@@ -125,30 +136,29 @@ class WedgeIndex {
     const double x0 = std::min(a.x(), b.x()) - 1e-6, x1 = std::max(a.x(), b.x()) + 1e-6;
     const double y0 = std::min(a.y(), b.y()) - 1e-6, y1 = std::max(a.y(), b.y()) + 1e-6;
     if (x1 < box_.lo.x() || x0 > box_.hi.x() || y1 < box_.lo.y() || y0 > box_.hi.y()) return;
-    long i0, i1, k0, k1;
-    if (nx_ == 0 || !cell_range(x0, x1, y0, y1, i0, i1, k0, k1) || (i1 - i0 + 1) * (k1 - k0 + 1) > 16) {
-      for (std::size_t e = 0; e < N; ++e) out.push_back(static_cast<std::uint32_t>(e));
-      return;
-    }
-    for (long k = k0; k <= k1; ++k)
-      for (long i = i0; i <= i1; ++i) {
-        const std::size_t c = static_cast<std::size_t>(k * nx_ + i);
-        out.insert(out.end(), list_.begin() + start_[c], list_.begin() + start_[c + 1]);
+    auto misses = [&](const Box2& bb) {
+      return x1 < bb.lo.x() || x0 > bb.hi.x() || y1 < bb.lo.y() || y0 > bb.hi.y();
+    };
+    for (std::size_t g = 0; g < groups_.size(); ++g) {
+      if (misses(groups_[g])) continue;
+      const std::size_t k1 = std::min(blocks_.size(), (g + 1) * kGroup);
+      for (std::size_t k = g * kGroup; k < k1; ++k) {
+        if (misses(blocks_[k])) continue;
+        const std::size_t e1 = std::min(N, (k + 1) * kBlock);
+        for (std::size_t e = k * kBlock; e < e1; ++e) {
+          const Vec2& p = D_[e];
+          const Vec2& q = D_[e + 1 == N ? 0 : e + 1];
+          if (std::max(p.x(), q.x()) + 2e-6 < x0 || std::min(p.x(), q.x()) - 2e-6 > x1 ||
+              std::max(p.y(), q.y()) + 2e-6 < y0 || std::min(p.y(), q.y()) - 2e-6 > y1)
+            continue;
+          out.push_back(static_cast<std::uint32_t>(e));
+        }
       }
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
+    }
   }
 
  private:
-  // clamps the box's cell range to the grid; false if it misses the grid
-  bool cell_range(double x0, double x1, double y0, double y1, long& i0, long& i1, long& k0,
-                  long& k1) const {
-    i0 = std::max(0L, static_cast<long>(std::floor((x0 - box_.lo.x()) / h_)));
-    i1 = std::min(nx_ - 1, static_cast<long>(std::floor((x1 - box_.lo.x()) / h_)));
-    k0 = std::max(0L, static_cast<long>(std::floor((y0 - box_.lo.y()) / h_)));
-    k1 = std::min(ny_ - 1, static_cast<long>(std::floor((y1 - box_.lo.y()) / h_)));
-    return i0 <= i1 && k0 <= k1;
-  }
+  static constexpr std::size_t kBlock = 8, kGroup = 8;   // edges a run, runs a group
 
   // min over lambda in [0, 1] of |p - c(lambda)| - r(lambda) (convex in lambda)
   double shape_distance(const Vec2& p) const {
@@ -169,9 +179,8 @@ class WedgeIndex {
   Vec2 c1_{0, 0}, c2_{0, 0};
   double r1_ = 0, r2_ = 0, rmin_ = 0, sagitta_ = 0;
   Box2 box_;
-  double h_ = 1;
-  long nx_ = 0, ny_ = 0;
-  std::vector<std::uint32_t> start_, list_;
+  std::vector<Box2>& blocks_;   // the box of each run of kBlock edges, inflated by 2e-6 m
+  std::vector<Box2>& groups_;   // the box of each kGroup runs' boxes
 };
 
 struct Crossing {
@@ -182,11 +191,9 @@ struct Crossing {
   bool entering;
 };
 
-}  // namespace
-
-std::vector<Vec2> wedge_polygon(const Vec2& c1, double r1, const Vec2& c2, double r2,
-                                double spacing) {
-  std::vector<Vec2> out;
+void fill_wedge_polygon(std::vector<Vec2>& out, const Vec2& c1, double r1, const Vec2& c2,
+                        double r2, double spacing) {
+  out.clear();
   const double pi = std::numbers::pi;
   const double dist = (c2 - c1).norm();
   if (dist < spacing || dist + std::min(r1, r2) <= std::max(r1, r2)) {
@@ -194,7 +201,7 @@ std::vector<Vec2> wedge_polygon(const Vec2& c1, double r1, const Vec2& c2, doubl
     double r = std::max(r1, r2);
     if (dist < spacing) { c = 0.5 * (c1 + c2); r = std::max(r1, r2) + 0.5 * dist; }
     append_arc(out, c, r, 0.0, 2 * pi, spacing);
-    return out;
+    return;
   }
   const Vec2 u = (c2 - c1) / dist;
   const double au = std::atan2(u.y(), u.x());
@@ -206,6 +213,14 @@ std::vector<Vec2> wedge_polygon(const Vec2& c1, double r1, const Vec2& c2, doubl
   append_line(out, on(c2, r2, au + g), on(c1, r1, au + g), spacing);
   append_arc(out, c1, r1, au + g, 2 * pi - 2 * g, spacing);
   append_line(out, on(c1, r1, au - g), on(c2, r2, au - g), spacing);
+}
+
+}  // namespace
+
+std::vector<Vec2> wedge_polygon(const Vec2& c1, double r1, const Vec2& c2, double r2,
+                                double spacing) {
+  std::vector<Vec2> out;
+  fill_wedge_polygon(out, c1, r1, c2, r2, spacing);
   return out;
 }
 
@@ -220,19 +235,43 @@ struct SeqItem {
   Vec2 p;
 };
 
-/// The edge segments that touch the wedge D (its box through the edge's
-/// broadphase, then the exact test), sorted by id (for membership tests).
-std::vector<NodeId> segments_in_wedge(const IceEdge& edge, const WedgeIndex& index, const std::vector<Vec2>& D,
-                                      const Box2& dbox) {
-  const std::size_t N = D.size();
+/// remove_wedge's buffers, kept from break to break (one set per thread).
+struct WedgeScratch {
+  std::vector<Vec2> D, old_path, new_path, outline;
+  std::vector<Box2> blocks, groups;
+  std::vector<NodeId> cand, hits, back, fwd, win, kept;
   std::vector<std::uint32_t> near_edges;
-  std::vector<NodeId> cand;
-  edge.query_segments(dbox, cand);
+  // set membership by node id: mark[id] == stamp (the hits, then the kept nodes)
+  std::vector<std::uint32_t> mark;
+  std::uint32_t stamp = 0;
+  void mark_all(const std::vector<NodeId>& ids, std::size_t pool) {
+    if (mark.size() < pool) mark.resize(pool, 0);
+    if (++stamp == 0) {   // wrapped: start the stamps again
+      std::fill(mark.begin(), mark.end(), 0);
+      stamp = 1;
+    }
+    for (NodeId id : ids) mark[id] = stamp;
+  }
+  bool marked(NodeId id) const { return mark[id] == stamp; }
+  std::vector<Crossing> xs;
+  std::vector<SeqItem> seq;
+};
+
+/// The edge segments that touch the wedge D (its box through the edge's
+/// broadphase, then the exact test), marked in sc (for membership tests).
+/// (The broadphase's order does not matter: only the set is used.)
+void segments_in_wedge(const IceEdge& edge, const WedgeIndex& index, const std::vector<Vec2>& D,
+                       const Box2& dbox, WedgeScratch& sc) {
+  const std::size_t N = D.size();
+  std::vector<std::uint32_t>& near_edges = sc.near_edges;
+  std::vector<NodeId>& cand = sc.cand;
+  edge.query_segments_unsorted(dbox, cand);
   auto seg_hits_D = [&](NodeId id) {
     const NodeId nx = edge.next(id);
     if (nx == IceEdge::kNone) return false;
     const Vec2 a = edge.position(id), b = edge.position(nx);
     if (index.inside(a) || index.inside(b)) return true;
+    if (index.misses(a, b)) return false;
     index.edges(a, b, near_edges);
     for (std::uint32_t e : near_edges) {
       const Vec2 p = D[e], q = D[(e + 1) % N];
@@ -242,48 +281,53 @@ std::vector<NodeId> segments_in_wedge(const IceEdge& edge, const WedgeIndex& ind
     }
     return false;
   };
-  std::vector<NodeId> hits;
+  std::vector<NodeId>& hits = sc.hits;
+  hits.clear();
   for (NodeId id : cand)
     if (seg_hits_D(id)) hits.push_back(id);
-  std::sort(hits.begin(), hits.end());
-  return hits;
+  sc.mark_all(hits, edge.pool_size());
 }
-
-bool is_hit(const std::vector<NodeId>& hits, NodeId id) { return std::binary_search(hits.begin(), hits.end(), id); }
 
 /// The window: the nodes from start walked both ways until every hit
 /// segment is inside it, and one node more each side (so that both ends lie
 /// outside D).  A hit the walk could not reach counts a far conflict.
-std::vector<NodeId> wedge_window(const IceEdge& edge, NodeId start, const std::vector<NodeId>& hits,
-                                 std::size_t* far_conflicts) {
-  std::vector<NodeId> back, fwd;  // back: nodes before start (nearest first)
-  std::size_t found = is_hit(hits, start) ? 1 : 0;
+/// Into sc.win.
+void wedge_window(const IceEdge& edge, NodeId start, const std::vector<NodeId>& hits,
+                  std::size_t* far_conflicts, WedgeScratch& sc) {
+  auto is_hit = [&](NodeId id) { return sc.marked(id); };
+  std::vector<NodeId>& back = sc.back;  // nodes before start (nearest first)
+  std::vector<NodeId>& fwd = sc.fwd;
+  back.clear();
+  fwd.clear();
+  std::size_t found = is_hit(start) ? 1 : 0;
   NodeId b = start, f = start;
   for (std::size_t step = 0; step < kWalkLimit && found < hits.size(); ++step) {
     const NodeId pb = edge.prev(b), nf = edge.next(f);
     if (pb == IceEdge::kNone && nf == IceEdge::kNone) break;
-    if (pb != IceEdge::kNone) { b = pb; back.push_back(b); if (is_hit(hits, b)) ++found; }
-    if (nf != IceEdge::kNone) { f = nf; fwd.push_back(f); if (is_hit(hits, f)) ++found; }
+    if (pb != IceEdge::kNone) { b = pb; back.push_back(b); if (is_hit(b)) ++found; }
+    if (nf != IceEdge::kNone) { f = nf; fwd.push_back(f); if (is_hit(f)) ++found; }
   }
   if (found < hits.size() && far_conflicts) ++*far_conflicts;
   if (edge.prev(b) != IceEdge::kNone) back.push_back(edge.prev(b));
   if (edge.next(f) != IceEdge::kNone) fwd.push_back(edge.next(f));
-  std::vector<NodeId> win(back.rbegin(), back.rend());
+  std::vector<NodeId>& win = sc.win;
+  win.assign(back.rbegin(), back.rend());
   win.push_back(start);
   win.insert(win.end(), fwd.begin(), fwd.end());
-  return win;
 }
 
-/// The crossings of the window's hit segments with D's boundary, in edge order.
-std::vector<Crossing> boundary_crossings(const IceEdge& edge, const std::vector<NodeId>& win,
-                                         const std::vector<NodeId>& hits, const WedgeIndex& index,
-                                         const std::vector<Vec2>& D) {
+/// The crossings of the window's hit segments with D's boundary, in edge
+/// order, into sc.xs.
+void boundary_crossings(const IceEdge& edge, const std::vector<NodeId>& win,
+                        const WedgeIndex& index, const std::vector<Vec2>& D, WedgeScratch& sc) {
   const std::size_t N = D.size();
-  std::vector<std::uint32_t> near_edges;
-  std::vector<Crossing> xs;
+  std::vector<std::uint32_t>& near_edges = sc.near_edges;
+  std::vector<Crossing>& xs = sc.xs;
+  xs.clear();
   for (std::size_t i = 0; i + 1 < win.size(); ++i) {
-    if (!is_hit(hits, win[i])) continue;
+    if (!sc.marked(win[i])) continue;   // (not a hit)
     const Vec2 a = edge.position(win[i]), bb = edge.position(win[i + 1]);
+    if (index.deep_inside(a) && index.deep_inside(bb)) continue;   // (no crossing)
     const Vec2 d = bb - a;
     index.edges(a, bb, near_edges);
     for (std::uint32_t e : near_edges) {
@@ -300,7 +344,6 @@ std::vector<Crossing> boundary_crossings(const IceEdge& edge, const std::vector<
   std::sort(xs.begin(), xs.end(), [](const Crossing& x, const Crossing& y) {
     return x.seg != y.seg ? x.seg < y.seg : x.t < y.t;
   });
-  return xs;
 }
 
 /// The new sequence through the window: kept nodes, and between each entry
@@ -379,25 +422,27 @@ bool new_sequence(const IceEdge& edge, const std::vector<NodeId>& win, const std
 }
 
 /// The area between the old and the new path (the piece broken off), and its outline.
-double piece_area(const std::vector<Vec2>& old_path, const std::vector<Vec2>& new_path, std::vector<Vec2>* piece) {
-  std::vector<Vec2> outline = old_path;
+double piece_area(const std::vector<Vec2>& old_path, const std::vector<Vec2>& new_path,
+                  std::vector<Vec2>& outline) {
+  outline.assign(old_path.begin(), old_path.end());
   for (std::size_t i = new_path.size() - 1; i-- > 1;) outline.push_back(new_path[i]);
   double twice = 0;
   for (std::size_t i = 0; i < outline.size(); ++i)
     twice += cross(outline[i], outline[(i + 1) % outline.size()]);
-  if (piece) *piece = outline;
   return 0.5 * std::abs(twice);
 }
 
 
 /// Applies the new sequence: erases the window nodes not kept, inserts the new points in order.
-void apply_sequence(IceEdge& edge, const std::vector<NodeId>& win, const std::vector<SeqItem>& seq) {
-  std::vector<NodeId> kept;
+void apply_sequence(IceEdge& edge, const std::vector<NodeId>& win, const std::vector<SeqItem>& seq,
+                    WedgeScratch& sc) {
+  std::vector<NodeId>& kept = sc.kept;
+  kept.clear();
   for (const SeqItem& it : seq)
     if (it.id != IceEdge::kNone) kept.push_back(it.id);
-  std::sort(kept.begin(), kept.end());
+  sc.mark_all(kept, edge.pool_size());
   for (std::size_t i = 1; i + 1 < win.size(); ++i)
-    if (!std::binary_search(kept.begin(), kept.end(), win[i])) edge.erase(win[i]);
+    if (!sc.marked(win[i])) edge.erase(win[i]);
   NodeId last = win.front();
   for (std::size_t i = 1; i < seq.size(); ++i) {
     if (seq[i].id != IceEdge::kNone) last = seq[i].id;
@@ -410,39 +455,55 @@ void apply_sequence(IceEdge& edge, const std::vector<NodeId>& win, const std::ve
 double remove_wedge(IceEdge& edge, IceEdge::NodeId start, const Vec2& c1, double r1,
                     const Vec2& c2, double r2, std::vector<Vec2>* piece,
                     std::size_t* far_conflicts) {
+  thread_local WedgeScratch sc;
   // the wedge as a polygon D, and its index
-  const std::vector<Vec2> D = wedge_polygon(c1, r1, c2, r2, edge.spacing());
+  fill_wedge_polygon(sc.D, c1, r1, c2, r2, edge.spacing());
+  const std::vector<Vec2>& D = sc.D;
   Box2 dbox;
   for (const Vec2& p : D) dbox.expand(p);
-  const WedgeIndex index(D, c1, r1, c2, r2, edge.spacing());
+  const WedgeIndex index(D, c1, r1, c2, r2, edge.spacing(), sc.blocks, sc.groups);
   // the edge segments it touches, and the window of the edge around them
-  const std::vector<NodeId> hits = segments_in_wedge(edge, index, D, dbox);
+  segments_in_wedge(edge, index, D, dbox, sc);
+  const std::vector<NodeId>& hits = sc.hits;
   if (hits.empty()) return 0;
-  const std::vector<NodeId> win = wedge_window(edge, start, hits, far_conflicts);
+  wedge_window(edge, start, hits, far_conflicts, sc);
+  const std::vector<NodeId>& win = sc.win;
   if (index.inside(edge.position(win.front())) || index.inside(edge.position(win.back())))
     return 0;  // the edge ends inside the wedge: leave it (cannot happen far from the ends)
   // where the window crosses D's boundary, and the edge that replaces it
-  const std::vector<Crossing> xs = boundary_crossings(edge, win, hits, index, D);
-  if (xs.empty()) return 0;
-  std::vector<SeqItem> seq;
-  std::vector<Vec2> old_path, new_path;
-  if (!new_sequence(edge, win, xs, D, seq, old_path, new_path)) return 0;
-  const double area = piece_area(old_path, new_path, piece);
-  apply_sequence(edge, win, seq);
+  boundary_crossings(edge, win, index, D, sc);
+  if (sc.xs.empty()) return 0;
+  sc.seq.clear();
+  sc.old_path.clear();
+  sc.new_path.clear();
+  if (!new_sequence(edge, win, sc.xs, D, sc.seq, sc.old_path, sc.new_path)) return 0;
+  const double area = piece_area(sc.old_path, sc.new_path, piece ? *piece : sc.outline);
+  apply_sequence(edge, win, sc.seq, sc);
   return area;
 }
 
 std::size_t clear_crushed_ice(IceEdge& edge, const Hull& hull, const ContactSet& contacts,
-                              const Pose2& pose, const Twist2& nu, const Vec2& ice_velocity_E) {
+                              const Pose2& pose, const Twist2& nu, const Vec2& ice_velocity_E,
+                              const CommitMemos& memos) {
   const Vec2 v_ice_B = pose.rotate_to_body(ice_velocity_E);
   const PoseFrame fr(pose);
+  // Hull::contains and nearest_segment of node id at p_B, through its memos when there are
+  auto contains = [&](IceEdge::NodeId id, const Vec2& p_B) {
+    Hull::ContainsMemo* m = memos.contacts ? memos.contacts->contains_memo(id) : nullptr;
+    return m ? hull.contains(p_B, *m) : hull.contains(p_B);
+  };
+  auto nearest = [&](IceEdge::NodeId id, const Vec2& p_B) {
+    if (memos.loads && id < memos.loads->nodes.size())
+      return hull.nearest_segment(p_B, memos.loads->nodes[id]);
+    return hull.nearest_segment(p_B);
+  };
   std::vector<IceEdge::NodeId> moved_ids;
   for (const ContactZone& z : contacts.zones) {
     for (IceEdge::NodeId id : z.nodes) {
       if (!edge.alive(id)) continue;
       const Vec2 p_B = fr.to_body(edge.position(id));
-      if (!hull.contains(p_B)) continue;
-      const std::size_t j = hull.nearest_segment(p_B);
+      if (!contains(id, p_B)) continue;
+      const std::size_t j = nearest(id, p_B);
       const HullSegment& s = hull.segment(j);
       if ((nu.point_velocity(p_B) - v_ice_B).dot(s.n) > 0) continue;  // still pressing
       Vec2 q = hull.closest_boundary_point(p_B) + kClearOffset * s.n;
@@ -468,7 +529,7 @@ std::size_t clear_crushed_ice(IceEdge& edge, const Hull& hull, const ContactSet&
   const double perimeter = hull.perimeter();
   auto arc = [&](IceEdge::NodeId id) {
     const Vec2 p_B = fr.to_body(edge.position(id));
-    const std::size_t j = hull.nearest_segment(p_B);
+    const std::size_t j = nearest(id, p_B);
     const HullSegment& sg = hull.segment(j);
     return hull.arc_start(j) + std::clamp((p_B - sg.a).dot(sg.t), 0.0, sg.length);
   };
@@ -499,7 +560,7 @@ std::size_t clear_crushed_ice(IceEdge& edge, const Hull& hull, const ContactSet&
 CommitStats commit_step(IceEdge& edge, const Hull& hull,
                         const ContactSet& contacts, const IceLoads& loads, const Pose2& pose,
                         const Twist2& nu, double time, std::vector<BreakEvent>* events,
-                        const Vec2& ice_velocity_E) {
+                        const Vec2& ice_velocity_E, const CommitMemos& memos) {
   CommitStats st;
   for (std::size_t k = 0; k < contacts.zones.size(); ++k) {
     const ZoneLoad& zl = loads.zones[k];
@@ -529,7 +590,7 @@ CommitStats commit_step(IceEdge& edge, const Hull& hull,
     st.area_removed += ev.area;
     if (events) events->push_back(std::move(ev));
   }
-  st.cleared_nodes = clear_crushed_ice(edge, hull, contacts, pose, nu, ice_velocity_E);
+  st.cleared_nodes = clear_crushed_ice(edge, hull, contacts, pose, nu, ice_velocity_E, memos);
   edge.release_freed();
   return st;
 }

@@ -82,7 +82,7 @@ ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pos
 /// inside deeper than delta is still inside.  A search tests the kept nodes
 /// with d <= delta.  Nodes edited since the rebuild (read from the edge's
 /// edit log) are classified the same way, at the rebuild's pose, and their
-/// older entries dropped; a search rebuilds once delta reaches M/2 or stale
+/// older entries dropped; a search rebuilds once delta reaches 3M/4 or stale
 /// entries pile up.  Both bounds carry a 1e-6 m allowance for
 /// rounding, so the contact set is exactly find_contacts' (same nodes,
 /// same zones in the same order, same paths).
@@ -96,6 +96,12 @@ class ContactCache {
   long rebuilds() const { return rebuilds_; }
   long tested() const { return tested_; }   ///< nodes tested against the hull, in all
   long reordered() const { return reordered_; }   ///< searches that took the last one's key order
+  /// Node id's memo of its last Hull::contains test (null: none yet), for
+  /// other tests of the same node (Hull::contains(p, memo) answers as
+  /// Hull::contains(p): a speed-up only).
+  Hull::ContainsMemo* contains_memo(IceEdge::NodeId id) {
+    return id < contains_.size() ? &contains_[id] : nullptr;
+  }
 
  private:
   friend void find_contacts(const IceEdge&, const Hull&, const Pose2&, ContactCache&, ContactSet&);
