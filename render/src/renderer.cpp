@@ -77,7 +77,7 @@ Renderer::Renderer(const ShipModel& ship, RenderOptions opt) : opt_(std::move(op
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, I.resolve_rb);
   }
 
-  I.solid = link(kLitVertex, kSolidFragment);
+  I.solid = link(kSolidVertex, kSolidFragment);
   I.vlit = link(kVertexLitVertex, kFlatFragment);
   I.ice = link(kLitVertex, kIceFragment);
   I.flat = link(kLitVertex, kFlatFragment);

@@ -50,6 +50,7 @@ Vertex vtx(float x, float y, float z, float nx, float ny, float nz, const Rgba& 
 // the GLSL sources (shaders.cpp)
 extern const char* const kLitVertex;
 extern const char* const kVertexLitVertex;
+extern const char* const kSolidVertex;
 extern const char* const kSolidFragment;
 extern const char* const kIceFragment;
 extern const char* const kFlatFragment;

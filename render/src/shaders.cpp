@@ -21,7 +21,7 @@ void main() {
 }
 )";
 
-// The same light as kSolidFragment's, worked out per vertex (with
+// The same light as kSolidVertex's, with the water step and haze per vertex too (with
 // kFlatFragment): for the tops of floating pieces, flat and above water, on
 // which only the highlight and the haze vary, by far under a level across a
 // piece; their fragments then only pass the colour on (2 % of the bow
@@ -67,33 +67,58 @@ void main() {
 // the untaken side), so a shared "mode" shader costs the sum of all modes.
 
 // ship, ice walls, pieces: diffuse sun + sky/ground ambient + a small
-// highlight, fading into the water colour below the surface, fog with distance
-const char* const kSolidFragment = R"(#version 450 core
-in vec3 v_pos;
-in vec3 v_nrm;
-in vec4 v_col;
+// highlight, fading into the water colour below the surface, haze with
+// distance.  The light is worked out per vertex: the walls' quads, the
+// pieces' slabs and the ship's boxes have one normal per face, so there it
+// is what it was per fragment but for the highlight; the hull's sides are
+// smooth-shaded, but diffuse and ambient are linear in the normal, so only
+// its length across a face (and the highlight, at most 0.1) differ: the
+// split layout at 60 s is 77 dB PSNR from the per-fragment frame.  The water
+// step at z = 0 and the haze stay per fragment (faces cross the waterline:
+// the step stays sharp).  Per fragment the light was 9 % of the split
+// layout's instructions (callgrind, transit at 60 s).
+const char* const kSolidVertex = R"(#version 450 core
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_nrm;
+layout(location = 2) in vec4 a_col;
+uniform mat4 u_model;
+uniform mat4 u_viewproj;
 uniform vec3 u_eye;
 uniform vec3 u_view_dir;
 uniform float u_persp;
 uniform vec3 u_sun;
-uniform vec3 u_sky;
-uniform float u_fog;
-uniform vec3 u_water;
-out vec4 o_col;
+out vec3 v_pos;
+out vec4 v_col;
 void main() {
-  vec3 V = normalize(mix(-u_view_dir, u_eye - v_pos, u_persp));
-  vec3 n = normalize(v_nrm);
+  vec4 w = u_model * vec4(a_pos, 1.0);
+  vec3 p = w.xyz;
+  v_pos = p;
+  vec3 V = normalize(mix(-u_view_dir, u_eye - p, u_persp));
+  vec3 n = normalize(mat3(u_model) * a_nrm);
   n = dot(n, V) < 0.0 ? -n : n;
   float diff = max(dot(n, u_sun), 0.0);
   vec3 ambient = mix(vec3(0.40, 0.41, 0.44), vec3(0.66, 0.72, 0.80), 0.5 + 0.5 * n.z);
   float h = max(dot(n, normalize(u_sun + V)), 0.0);
   h *= h; h *= h; h *= h; h *= h; h *= h;   // ^32
-  vec3 col = v_col.rgb * (0.62 * ambient + 0.62 * diff * vec3(1.0, 0.97, 0.92)) + vec3(0.10 * h);
+  v_col = vec4(a_col.rgb * (0.62 * ambient + 0.62 * diff * vec3(1.0, 0.97, 0.92)) + vec3(0.10 * h), 1.0);
+  gl_Position = u_viewproj * w;
+}
+)";
+
+const char* const kSolidFragment = R"(#version 450 core
+in vec3 v_pos;
+in vec4 v_col;
+uniform vec3 u_eye;
+uniform vec3 u_sky;
+uniform float u_fog;
+uniform vec3 u_water;
+out vec4 o_col;
+void main() {
   // under water: a step at the surface, then darker with depth
   // (1 / (1 + a + a^2 / 2) for exp(-a): exp is costly in llvmpipe)
   float a = max(-v_pos.z, 0.0) * 0.4;
   float under = v_pos.z < 0.0 ? 0.5 + 0.42 * (1.0 - 1.0 / (1.0 + a + 0.5 * a * a)) : 0.0;
-  col = mix(col, u_water, under);
+  vec3 col = mix(v_col.rgb, u_water, under);
   vec3 d = u_eye - v_pos;
   float q = 1.0 + dot(d, d) * u_fog;
   o_col = vec4(mix(u_sky, col, 1.0 / (q * q)), 1.0);
