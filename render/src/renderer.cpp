@@ -536,7 +536,9 @@ DynamicParts build_dynamic_geometry(const RenderScene& s, std::vector<Vertex>& d
 }
 
 /// The background: the water, and the sky above the far edge of the ground.
-void clear_background(const FrameView& v, const Eigen::Vector3f& sky) {
+/// `cleared`: the whole frame has just been cleared to the water colour
+/// (split layout), so only the sky is left to clear.
+void clear_background(const FrameView& v, const Eigen::Vector3f& sky, bool cleared) {
   const int w = v.w, h = v.h;
   const V3f& eye = v.eye;
   const M4& viewproj = v.viewproj;
@@ -546,7 +548,7 @@ void clear_background(const FrameView& v, const Eigen::Vector3f& sky) {
   glClearStencil(0);
   glEnable(GL_SCISSOR_TEST);
   glScissor(v.x0, v.y0, w, h);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+  if (!cleared) glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
   if (!v.orthographic) {
     const V3f f = v.view_dir;
     const Eigen::Vector2f hz = Eigen::Vector2f(f.x(), f.y()).normalized();
@@ -567,10 +569,20 @@ void clear_background(const FrameView& v, const Eigen::Vector3f& sky) {
   glScissor(v.x0, v.y0, w, h);
 }
 
-/// The split layout's background: the frame's cells (cut at the panels'
-/// edges) that no panel covers are cleared dark; the panels clear their own
-/// (a full-frame clear under them would write every sample twice).
+/// The split layout's background: the whole frame is cleared to the water
+/// colour, with depth and stencil, and the frame's cells (cut at the panels'
+/// edges) that no panel covers are then cleared dark.  llvmpipe clears a
+/// whole surface in its tiles, in a pass like a memset, but a scissored clear
+/// by drawing a quad, which with multisampling costs every sample (the
+/// panels' own scissored clears were 8.6 % of the split layout's
+/// instructions, callgrind, transit at 60 s; the same pixels).
 void clear_outside(const std::vector<RenderScene>& panels, int w, int h) {
+  glDisable(GL_SCISSOR_TEST);
+  glDepthMask(GL_TRUE);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glClearColor(kWaterColour[0], kWaterColour[1], kWaterColour[2], 1.0f);
+  glClearStencil(0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
   std::vector<int> xs = {0, w}, ys = {0, h};
   for (const RenderScene& p : panels) {
     const PixelRect r = p.viewport;
@@ -583,7 +595,6 @@ void clear_outside(const std::vector<RenderScene>& panels, int w, int h) {
   std::sort(ys.begin(), ys.end());
   ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
   glEnable(GL_SCISSOR_TEST);
-  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glClearColor(0.03f, 0.07f, 0.11f, 1.0f);
   for (std::size_t j = 0; j + 1 < ys.size(); ++j)
     for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
@@ -774,7 +785,7 @@ void Renderer::Impl::read_back(const RenderOptions& opt, Image& image) {
 }
 
 void Renderer::Impl::draw_view(const RenderScene& s, int view_index, int x0, int y0, int w, int h,
-                               const Eigen::Vector3f& sky) {
+                               const Eigen::Vector3f& sky, bool cleared) {
   FrameView v = frame_view(s, w, h);                                  // camera
   v.x0 = x0;
   v.y0 = y0;
@@ -782,7 +793,7 @@ void Renderer::Impl::draw_view(const RenderScene& s, int view_index, int x0, int
   const DynamicParts parts = build_dynamic_geometry(s, dyn, occ);     // walls, pieces | channel | ice top | marks
   triangles += static_cast<std::size_t>(ship_vertices + parts.solid_count) / 3;
   glViewport(x0, y0, w, h);
-  clear_background(v, sky);                                           // water and sky
+  clear_background(v, sky, cleared);                                  // water and sky
   draw_scene(s, v, parts, sky);                                       // ship, ice, channel, marks
 }
 
@@ -794,16 +805,17 @@ const Image& Renderer::draw(const RenderScene& s) {
   const Eigen::Vector3f sky(0.74f, 0.81f, 0.88f);
   I.triangles = 0;
   if (s.panels.empty()) {
-    I.draw_view(s, 0, 0, 0, opt_.width, opt_.height, sky);
+    I.draw_view(s, 0, 0, 0, opt_.width, opt_.height, sky, false);
   } else {
-    // split layout: the panels' viewports (rows from the top: the
-    // projection's y flip makes framebuffer rows image rows), the rest dark
+    // split layout: the frame cleared once, then the panels' viewports
+    // (rows from the top: the projection's y flip makes framebuffer rows
+    // image rows), the rest dark
     clear_outside(s.panels, opt_.width, opt_.height);
     for (std::size_t i = 0; i < s.panels.size(); ++i) {
       const RenderScene& p = s.panels[i];
       const PixelRect r = p.viewport;
       if (r.w <= 0 || r.h <= 0) continue;
-      I.draw_view(p, 1 + static_cast<int>(i), r.x, r.y, r.w, r.h, sky);
+      I.draw_view(p, 1 + static_cast<int>(i), r.x, r.y, r.w, r.h, sky, true);
     }
   }
   glDisable(GL_SCISSOR_TEST);

@@ -165,7 +165,8 @@ struct Renderer::Impl {
   void plot(const PlotSeries& p, float x0, float y0, float x1, float y1, double time, double span);
   void view_decorations(const RenderScene& v, int w, int h);
   float text_width(const std::string& s) const;
-  void draw_view(const RenderScene& s, int view_index, int x0, int y0, int w, int h, const Eigen::Vector3f& sky);
+  void draw_view(const RenderScene& s, int view_index, int x0, int y0, int w, int h, const Eigen::Vector3f& sky,
+                 bool cleared);
   // the draw stages after the geometry (renderer.cpp)
   void draw_scene(const RenderScene& s, const detail::FrameView& v, const detail::DynamicParts& parts,
                   const Eigen::Vector3f& sky);
