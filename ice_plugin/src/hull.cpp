@@ -423,8 +423,7 @@ std::size_t Hull::nearest_segment(const Vec2& p, double* distance) const {
   return best;
 }
 
-std::size_t Hull::nearest_segment(const Vec2& p, NearestMemo& m) const {
-  if (m.hull == uid_ && (p - m.p).norm() < m.radius) return m.j;
+std::size_t Hull::nearest_segment_search(const Vec2& p, NearestMemo& m) const {
   const long c = grid_.cell(p);
   // nearest_segment's search (the same candidates in the same order, the
   // same strict comparison), with the second smallest distance besides

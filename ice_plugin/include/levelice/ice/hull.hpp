@@ -95,7 +95,11 @@ class Hull {
   /// cell's candidates and, for the segments left out of its list, by the
   /// grid's bound of their distance.  Otherwise searched, and the memo
   /// remembers p_B.
-  std::size_t nearest_segment(const Vec2& p_B, NearestMemo& memo) const;
+  /// (The memo's hit is tested inline; a miss searches out of line.)
+  std::size_t nearest_segment(const Vec2& p_B, NearestMemo& memo) const {
+    if (memo.hull == uid_ && (p_B - memo.p).norm() < memo.radius) return memo.j;
+    return nearest_segment_search(p_B, memo);
+  }
   /// Nearest point on the boundary.
   Vec2 closest_boundary_point(const Vec2& p_B) const;
   /// True when p_B is surely outside the hull and farther than `m` (m) from
@@ -127,6 +131,9 @@ class Hull {
   double arc_start(std::size_t j) const { return arc_start_[j]; }
 
  private:
+  // nearest_segment(p_B, memo) past the memo's test: searches, remembers p_B
+  std::size_t nearest_segment_search(const Vec2& p_B, NearestMemo& memo) const;
+
   std::vector<Vec2> nodes_;
   std::vector<double> slopes_;
   std::vector<HullSegment> segments_;
