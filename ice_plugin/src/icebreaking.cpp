@@ -98,8 +98,10 @@ struct ZoneAccumulator {
 // positive, and a path folding back in s subtracts what it added.
 struct AreaLaw { double h, ramp; };
 
-void integrate_piece(const Hull& hull, const AreaLaw& law, const Vec2& q0, const Vec2& q1, std::size_t j,
-                     ZoneAccumulator& za) {
+// (Inlined into the zone's loop and integrate_split's one-segment case, the
+// common ones; integrate_piece calls it out of line for the rest.)
+[[gnu::always_inline]] inline void integrate_piece_inline(const Hull& hull, const AreaLaw& law, const Vec2& q0,
+                                                          const Vec2& q1, std::size_t j, ZoneAccumulator& za) {
   const HullSegment& sg = hull.segment(j);
   const double s0 = (q0 - sg.a).dot(sg.t), s1 = (q1 - sg.a).dot(sg.t);
   const double d0 = std::max(0.0, -(q0 - sg.a).dot(sg.n));
@@ -113,6 +115,11 @@ void integrate_piece(const Hull& hull, const AreaLaw& law, const Vec2& q0, const
   a.s_hi = std::max({a.s_hi, s0, s1});
 }
 
+[[gnu::noinline]] void integrate_piece(const Hull& hull, const AreaLaw& law, const Vec2& q0, const Vec2& q1,
+                                       std::size_t j, ZoneAccumulator& za) {
+  integrate_piece_inline(hull, law, q0, q1, j, za);
+}
+
 // Splits the piece q0 -> q1 between the nearest-segment regions of the hull
 // at the node bisectors.  Where the path crosses the bisector of hull node P
 // at m, each side's region is closed along the bisector: m -> P for the
@@ -123,7 +130,7 @@ void integrate_piece(const Hull& hull, const AreaLaw& law, const Vec2& q0, const
 void integrate_split(const Hull& hull, const AreaLaw& law, const Vec2& q0, const Vec2& q1, std::size_t j0,
                      std::size_t j1, int depth, ZoneAccumulator& za) {
   const std::size_t n = hull.size();
-  if (j0 == j1) { integrate_piece(hull, law, q0, q1, j0, za); return; }
+  if (j0 == j1) { integrate_piece_inline(hull, law, q0, q1, j0, za); return; }
   std::size_t shared = n;  // node between adjacent segments
   if (j1 == (j0 + 1) % n) shared = j1;
   else if (j0 == (j1 + 1) % n) shared = j0;
@@ -442,7 +449,10 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
       const std::size_t j = nearest_k(k);
       const double arc = hull_arc(zone.path_B[k], j);
       if (k + 1 < zone.path_B.size() && arc_step(arc_prev, arc) > 0) continue;   // steps back
-      integrate_split(hull, law, zone.path_B[k_prev], zone.path_B[k], j_prev, j, 0, za);
+      if (j == j_prev)   // (integrate_split's first case, without the call)
+        integrate_piece_inline(hull, law, zone.path_B[k_prev], zone.path_B[k], j, za);
+      else
+        integrate_split(hull, law, zone.path_B[k_prev], zone.path_B[k], j_prev, j, 0, za);
       j_prev = j;
       arc_prev = arc;
       k_prev = k;
