@@ -462,7 +462,7 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
     za.for_each([&](const SegmentAccumulator& a) {
       if (a.area <= 0) return;
       const HullSegment& sg = hull.segment(a.segment);
-      SegmentLoad sl;
+      SegmentLoad& sl = zl.segments.emplace_back();   // (built in place: no copy)
       sl.segment = a.segment;
       sl.area = a.area;
       sl.depth = a.depth;
@@ -490,7 +490,6 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
       zl.vertical += sl.vertical;
       zl.force_B += sl.force_B;
       zl.moment += cross(sl.point_B, sl.force_B);
-      zl.segments.push_back(sl);
     });
 
     // wedge: icebreaking radius at the first and last contact nodes (Eq. 1)
