@@ -350,8 +350,7 @@ bool Hull::band_parity(const Vec2& p) const {
   return inside;
 }
 
-bool Hull::contains(const Vec2& p, ContainsMemo& m) const {
-  if (m.hull == uid_ && (p - m.p).norm() < m.radius) return m.inside;
+bool Hull::contains_search(const Vec2& p, ContainsMemo& m) const {
   // contains()'s quick answers first (not remembered)
   if (p.x() <= bounds_.lo.x() || p.x() >= bounds_.hi.x() || p.y() <= bounds_.lo.y() ||
       p.y() >= bounds_.hi.y())

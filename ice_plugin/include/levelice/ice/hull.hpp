@@ -74,7 +74,11 @@ class Hull {
   /// while it moves by less than D - 1e-9 m (less an allowance for
   /// rounding).  Tests away from the waterline (the grid answers them at
   /// once) are not remembered.
-  bool contains(const Vec2& p_B, ContainsMemo& memo) const;
+  /// (The memo's test is inline; past it, contains_search out of line.)
+  bool contains(const Vec2& p_B, ContainsMemo& memo) const {
+    if (memo.hull == uid_ && (p_B - memo.p).norm() < memo.radius) return memo.inside;
+    return contains_search(p_B, memo);
+  }
   /// Index of the segment nearest to p_B and the distance to it (m).
   std::size_t nearest_segment(const Vec2& p_B, double* distance = nullptr) const;
   /// A remembered answer of nearest_segment (see the overload below).
@@ -131,6 +135,9 @@ class Hull {
   double arc_start(std::size_t j) const { return arc_start_[j]; }
 
  private:
+  // contains(p_B, memo) past the memo's test: tests, remembers p_B near the
+  // waterline
+  bool contains_search(const Vec2& p_B, ContainsMemo& memo) const;
   // nearest_segment(p_B, memo) past the memo's test: searches, remembers p_B
   std::size_t nearest_segment_search(const Vec2& p_B, NearestMemo& memo) const;
 
