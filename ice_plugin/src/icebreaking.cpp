@@ -368,10 +368,15 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
   }
   // Hull::nearest_segment, through the memo of node `id` (kNone: of the
   // zone's crossing `end`) when there is one: the same answer
+  // (the memos' arrays, fixed from here on, in locals: not reloaded after
+  // every call)
+  Hull::NearestMemo* const node_memos = memo ? memo->nodes.data() : nullptr;
+  const std::size_t n_node_memos = memo ? memo->nodes.size() : 0;
+  Hull::NearestMemo* const end_memos = memo ? memo->ends.data() : nullptr;
   auto nearest = [&](const Vec2& p_B, IceEdge::NodeId id, std::size_t end) {
     if (!memo) return hull.nearest_segment(p_B);
-    if (id != IceEdge::kNone && id < memo->nodes.size()) return hull.nearest_segment(p_B, memo->nodes[id]);
-    return hull.nearest_segment(p_B, memo->ends[end]);
+    if (id != IceEdge::kNone && id < n_node_memos) return hull.nearest_segment(p_B, node_memos[id]);
+    return hull.nearest_segment(p_B, end_memos[end]);
   };
   const IceProperties& mean_ice = model.ice;
   const bool uniform = model.conditions.uniform();
@@ -437,22 +442,26 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
     // the nodes, the exit crossing
     const std::size_t first_node =
         !zone.nodes.empty() && edge.prev(zone.nodes.front()) != IceEdge::kNone ? 1 : 0;
+    // (the zone's arrays in locals: not reloaded after every call)
+    const IceEdge::NodeId* const znodes = zone.nodes.data();
+    const std::size_t n_znodes = zone.nodes.size();
+    const Vec2* const path = zone.path_B.data();
+    const std::size_t n_path = zone.path_B.size();
     auto node_at = [&](std::size_t k) {
-      return k >= first_node && k - first_node < zone.nodes.size() ? zone.nodes[k - first_node]
-                                                                    : IceEdge::kNone;
+      return k >= first_node && k - first_node < n_znodes ? znodes[k - first_node] : IceEdge::kNone;
     };
-    auto nearest_k = [&](std::size_t k) { return nearest(zone.path_B[k], node_at(k), 2 * kz + (k == 0 ? 0 : 1)); };
-    std::size_t j_prev = zone.path_B.empty() ? 0 : nearest_k(0);
-    double arc_prev = zone.path_B.empty() ? 0 : hull_arc(zone.path_B[0], j_prev);
+    auto nearest_k = [&](std::size_t k) { return nearest(path[k], node_at(k), 2 * kz + (k == 0 ? 0 : 1)); };
+    std::size_t j_prev = n_path == 0 ? 0 : nearest_k(0);
+    double arc_prev = n_path == 0 ? 0 : hull_arc(path[0], j_prev);
     std::size_t k_prev = 0;
-    for (std::size_t k = 1; k < zone.path_B.size(); ++k) {
+    for (std::size_t k = 1; k < n_path; ++k) {
       const std::size_t j = nearest_k(k);
-      const double arc = hull_arc(zone.path_B[k], j);
-      if (k + 1 < zone.path_B.size() && arc_step(arc_prev, arc) > 0) continue;   // steps back
+      const double arc = hull_arc(path[k], j);
+      if (k + 1 < n_path && arc_step(arc_prev, arc) > 0) continue;   // steps back
       if (j == j_prev)   // (integrate_split's first case, without the call)
-        integrate_piece_inline(hull, law, zone.path_B[k_prev], zone.path_B[k], j, za);
+        integrate_piece_inline(hull, law, path[k_prev], path[k], j, za);
       else
-        integrate_split(hull, law, zone.path_B[k_prev], zone.path_B[k], j_prev, j, 0, za);
+        integrate_split(hull, law, path[k_prev], path[k], j_prev, j, 0, za);
       j_prev = j;
       arc_prev = arc;
       k_prev = k;
