@@ -38,8 +38,8 @@ namespace {
 // depth where it is reached: Eq. 3 (d / cos phi) below d*, Eq. 4's cap
 // above.  `ramp` (IceProperties::min_ramp_depth) matters only where
 // h cot phi < ramp, on (near-)vertical hull (MODEL.md section 12,
-// decision 21).
-double area_linear(double d0, double d1, double len, double s, double c, double h, double ramp) {
+// decision 21).  (Inlined into the integration's pieces.)
+[[gnu::always_inline]] inline double area_linear(double d0, double d1, double len, double s, double c, double h, double ramp) {
   if (len <= 0) return 0;
   d0 = std::max(d0, 0.0);
   d1 = std::max(d1, 0.0);
