@@ -350,8 +350,7 @@ bool Hull::band_parity(const Vec2& p) const {
   return inside;
 }
 
-bool Hull::contains(const Vec2& p, ContainsMemo& m) const {
-  if (m.hull == uid_ && (p - m.p).norm() < m.radius) return m.inside;
+bool Hull::contains_search(const Vec2& p, ContainsMemo& m) const {
   // contains()'s quick answers first (not remembered)
   if (p.x() <= bounds_.lo.x() || p.x() >= bounds_.hi.x() || p.y() <= bounds_.lo.y() ||
       p.y() >= bounds_.hi.y())
@@ -423,8 +422,7 @@ std::size_t Hull::nearest_segment(const Vec2& p, double* distance) const {
   return best;
 }
 
-std::size_t Hull::nearest_segment(const Vec2& p, NearestMemo& m) const {
-  if (m.hull == uid_ && (p - m.p).norm() < m.radius) return m.j;
+std::size_t Hull::nearest_segment_search(const Vec2& p, NearestMemo& m) const {
   const long c = grid_.cell(p);
   // nearest_segment's search (the same candidates in the same order, the
   // same strict comparison), with the second smallest distance besides

@@ -38,8 +38,8 @@ namespace {
 // depth where it is reached: Eq. 3 (d / cos phi) below d*, Eq. 4's cap
 // above.  `ramp` (IceProperties::min_ramp_depth) matters only where
 // h cot phi < ramp, on (near-)vertical hull (MODEL.md section 12,
-// decision 21).
-double area_linear(double d0, double d1, double len, double s, double c, double h, double ramp) {
+// decision 21).  (Inlined into the integration's pieces.)
+[[gnu::always_inline]] inline double area_linear(double d0, double d1, double len, double s, double c, double h, double ramp) {
   if (len <= 0) return 0;
   d0 = std::max(d0, 0.0);
   d1 = std::max(d1, 0.0);
@@ -98,8 +98,10 @@ struct ZoneAccumulator {
 // positive, and a path folding back in s subtracts what it added.
 struct AreaLaw { double h, ramp; };
 
-void integrate_piece(const Hull& hull, const AreaLaw& law, const Vec2& q0, const Vec2& q1, std::size_t j,
-                     ZoneAccumulator& za) {
+// (Inlined into the zone's loop and integrate_split's one-segment case, the
+// common ones; integrate_piece calls it out of line for the rest.)
+[[gnu::always_inline]] inline void integrate_piece_inline(const Hull& hull, const AreaLaw& law, const Vec2& q0,
+                                                          const Vec2& q1, std::size_t j, ZoneAccumulator& za) {
   const HullSegment& sg = hull.segment(j);
   const double s0 = (q0 - sg.a).dot(sg.t), s1 = (q1 - sg.a).dot(sg.t);
   const double d0 = std::max(0.0, -(q0 - sg.a).dot(sg.n));
@@ -113,6 +115,11 @@ void integrate_piece(const Hull& hull, const AreaLaw& law, const Vec2& q0, const
   a.s_hi = std::max({a.s_hi, s0, s1});
 }
 
+[[gnu::noinline]] void integrate_piece(const Hull& hull, const AreaLaw& law, const Vec2& q0, const Vec2& q1,
+                                       std::size_t j, ZoneAccumulator& za) {
+  integrate_piece_inline(hull, law, q0, q1, j, za);
+}
+
 // Splits the piece q0 -> q1 between the nearest-segment regions of the hull
 // at the node bisectors.  Where the path crosses the bisector of hull node P
 // at m, each side's region is closed along the bisector: m -> P for the
@@ -123,7 +130,7 @@ void integrate_piece(const Hull& hull, const AreaLaw& law, const Vec2& q0, const
 void integrate_split(const Hull& hull, const AreaLaw& law, const Vec2& q0, const Vec2& q1, std::size_t j0,
                      std::size_t j1, int depth, ZoneAccumulator& za) {
   const std::size_t n = hull.size();
-  if (j0 == j1) { integrate_piece(hull, law, q0, q1, j0, za); return; }
+  if (j0 == j1) { integrate_piece_inline(hull, law, q0, q1, j0, za); return; }
   std::size_t shared = n;  // node between adjacent segments
   if (j1 == (j0 + 1) % n) shared = j1;
   else if (j0 == (j1 + 1) % n) shared = j0;
@@ -361,10 +368,15 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
   }
   // Hull::nearest_segment, through the memo of node `id` (kNone: of the
   // zone's crossing `end`) when there is one: the same answer
+  // (the memos' arrays, fixed from here on, in locals: not reloaded after
+  // every call)
+  Hull::NearestMemo* const node_memos = memo ? memo->nodes.data() : nullptr;
+  const std::size_t n_node_memos = memo ? memo->nodes.size() : 0;
+  Hull::NearestMemo* const end_memos = memo ? memo->ends.data() : nullptr;
   auto nearest = [&](const Vec2& p_B, IceEdge::NodeId id, std::size_t end) {
     if (!memo) return hull.nearest_segment(p_B);
-    if (id != IceEdge::kNone && id < memo->nodes.size()) return hull.nearest_segment(p_B, memo->nodes[id]);
-    return hull.nearest_segment(p_B, memo->ends[end]);
+    if (id != IceEdge::kNone && id < n_node_memos) return hull.nearest_segment(p_B, node_memos[id]);
+    return hull.nearest_segment(p_B, end_memos[end]);
   };
   const IceProperties& mean_ice = model.ice;
   const bool uniform = model.conditions.uniform();
@@ -430,19 +442,26 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
     // the nodes, the exit crossing
     const std::size_t first_node =
         !zone.nodes.empty() && edge.prev(zone.nodes.front()) != IceEdge::kNone ? 1 : 0;
+    // (the zone's arrays in locals: not reloaded after every call)
+    const IceEdge::NodeId* const znodes = zone.nodes.data();
+    const std::size_t n_znodes = zone.nodes.size();
+    const Vec2* const path = zone.path_B.data();
+    const std::size_t n_path = zone.path_B.size();
     auto node_at = [&](std::size_t k) {
-      return k >= first_node && k - first_node < zone.nodes.size() ? zone.nodes[k - first_node]
-                                                                    : IceEdge::kNone;
+      return k >= first_node && k - first_node < n_znodes ? znodes[k - first_node] : IceEdge::kNone;
     };
-    auto nearest_k = [&](std::size_t k) { return nearest(zone.path_B[k], node_at(k), 2 * kz + (k == 0 ? 0 : 1)); };
-    std::size_t j_prev = zone.path_B.empty() ? 0 : nearest_k(0);
-    double arc_prev = zone.path_B.empty() ? 0 : hull_arc(zone.path_B[0], j_prev);
+    auto nearest_k = [&](std::size_t k) { return nearest(path[k], node_at(k), 2 * kz + (k == 0 ? 0 : 1)); };
+    std::size_t j_prev = n_path == 0 ? 0 : nearest_k(0);
+    double arc_prev = n_path == 0 ? 0 : hull_arc(path[0], j_prev);
     std::size_t k_prev = 0;
-    for (std::size_t k = 1; k < zone.path_B.size(); ++k) {
+    for (std::size_t k = 1; k < n_path; ++k) {
       const std::size_t j = nearest_k(k);
-      const double arc = hull_arc(zone.path_B[k], j);
-      if (k + 1 < zone.path_B.size() && arc_step(arc_prev, arc) > 0) continue;   // steps back
-      integrate_split(hull, law, zone.path_B[k_prev], zone.path_B[k], j_prev, j, 0, za);
+      const double arc = hull_arc(path[k], j);
+      if (k + 1 < n_path && arc_step(arc_prev, arc) > 0) continue;   // steps back
+      if (j == j_prev)   // (integrate_split's first case, without the call)
+        integrate_piece_inline(hull, law, path[k_prev], path[k], j, za);
+      else
+        integrate_split(hull, law, path[k_prev], path[k], j_prev, j, 0, za);
       j_prev = j;
       arc_prev = arc;
       k_prev = k;
@@ -452,7 +471,7 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
     za.for_each([&](const SegmentAccumulator& a) {
       if (a.area <= 0) return;
       const HullSegment& sg = hull.segment(a.segment);
-      SegmentLoad sl;
+      SegmentLoad& sl = zl.segments.emplace_back();   // (built in place: no copy)
       sl.segment = a.segment;
       sl.area = a.area;
       sl.depth = a.depth;
@@ -480,7 +499,6 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
       zl.vertical += sl.vertical;
       zl.force_B += sl.force_B;
       zl.moment += cross(sl.point_B, sl.force_B);
-      zl.segments.push_back(sl);
     });
 
     // wedge: icebreaking radius at the first and last contact nodes (Eq. 1)

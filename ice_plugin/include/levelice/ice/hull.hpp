@@ -74,7 +74,11 @@ class Hull {
   /// while it moves by less than D - 1e-9 m (less an allowance for
   /// rounding).  Tests away from the waterline (the grid answers them at
   /// once) are not remembered.
-  bool contains(const Vec2& p_B, ContainsMemo& memo) const;
+  /// (The memo's test is inline; past it, contains_search out of line.)
+  bool contains(const Vec2& p_B, ContainsMemo& memo) const {
+    if (memo.hull == uid_ && (p_B - memo.p).norm() < memo.radius) return memo.inside;
+    return contains_search(p_B, memo);
+  }
   /// Index of the segment nearest to p_B and the distance to it (m).
   std::size_t nearest_segment(const Vec2& p_B, double* distance = nullptr) const;
   /// A remembered answer of nearest_segment (see the overload below).
@@ -95,7 +99,11 @@ class Hull {
   /// cell's candidates and, for the segments left out of its list, by the
   /// grid's bound of their distance.  Otherwise searched, and the memo
   /// remembers p_B.
-  std::size_t nearest_segment(const Vec2& p_B, NearestMemo& memo) const;
+  /// (The memo's hit is tested inline; a miss searches out of line.)
+  std::size_t nearest_segment(const Vec2& p_B, NearestMemo& memo) const {
+    if (memo.hull == uid_ && (p_B - memo.p).norm() < memo.radius) return memo.j;
+    return nearest_segment_search(p_B, memo);
+  }
   /// Nearest point on the boundary.
   Vec2 closest_boundary_point(const Vec2& p_B) const;
   /// True when p_B is surely outside the hull and farther than `m` (m) from
@@ -127,6 +135,12 @@ class Hull {
   double arc_start(std::size_t j) const { return arc_start_[j]; }
 
  private:
+  // contains(p_B, memo) past the memo's test: tests, remembers p_B near the
+  // waterline
+  bool contains_search(const Vec2& p_B, ContainsMemo& memo) const;
+  // nearest_segment(p_B, memo) past the memo's test: searches, remembers p_B
+  std::size_t nearest_segment_search(const Vec2& p_B, NearestMemo& memo) const;
+
   std::vector<Vec2> nodes_;
   std::vector<double> slopes_;
   std::vector<HullSegment> segments_;
