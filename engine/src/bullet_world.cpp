@@ -17,6 +17,10 @@ StandaloneWorld::StandaloneWorld(const Scenario& scenario) {
   hull_ = std::make_unique<HullBody>(scenario);
   AttachOptions opt;
   opt.start = AttachOptions::Start::scenario_pose;
+  // no break log: a run reads each step's breaks (ShipSimulation::
+  // last_step_breaks, RunObserver), and a log nobody empties grows with every
+  // break (its outline, ~1.6 kB each: 22 MB per 600 s of the transit)
+  opt.log_breaks = false;
   ship_ = std::make_unique<AttachedShip>(*world_, hull_->body(), scenario, opt);
 }
 

@@ -96,6 +96,21 @@ TEST_CASE("StandaloneWorld runs the same code path as a bare ShipSimulation", "[
   CHECK(w.simulation().counters().iterations == sim.counters().iterations);
 }
 
+TEST_CASE("StandaloneWorld keeps no log of breaks and its memory does not grow with them", "[bullet]") {
+  // the busy scenario breaks ice within 0.4 s; each step's breaks are still
+  // there for the run's observer (last_step_breaks)
+  const Scenario sc = busy_scenario();
+  StandaloneWorld w(sc);
+  long seen = 0;
+  for (int i = 0; i < 200; ++i) {
+    w.step();
+    seen += static_cast<long>(w.simulation().last_step_breaks().size());
+  }
+  REQUIRE(w.simulation().counters().breaks > 0);
+  CHECK(seen == w.simulation().counters().breaks);
+  CHECK(w.ship().take_breaks().empty());
+}
+
 TEST_CASE("The kinematic ship body mirrors the simulation state", "[bullet]") {
   // A port turn in open water (rudders 30 deg from 8 m/s), dt = 0.05 s:
   // after each Bullet step the body's transform, motion state and velocities
