@@ -109,6 +109,11 @@ TEST_CASE("StandaloneWorld keeps no log of breaks and its memory does not grow w
   REQUIRE(w.simulation().counters().breaks > 0);
   CHECK(seen == w.simulation().counters().breaks);
   CHECK(w.ship().take_breaks().empty());
+  // turned on, the log holds the breaks from then on
+  w.ship().set_log_breaks(true);
+  const long before = w.simulation().counters().breaks;
+  for (int i = 0; i < 100; ++i) w.step();
+  CHECK(static_cast<long>(w.ship().take_breaks().size()) == w.simulation().counters().breaks - before);
 }
 
 TEST_CASE("The kinematic ship body mirrors the simulation state", "[bullet]") {

@@ -70,6 +70,7 @@ TEST_CASE("the scene builder adds each break once, bare or attached (which logs 
   Scenario sc = load_scenario(std::string(LEVELICE_SOURCE_DIR) + "/scenes/transit.toml");
   ShipSimulation bare(sc);
   StandaloneWorld world(sc);
+  world.ship().set_log_breaks(true);   // (a StandaloneWorld keeps no log by default)
   SceneBuilder a(sc), b(sc);
   world.ship().set_on_step([&](const ShipSimulation& sim) { b.on_step(sim); });
   std::size_t seen = 0;

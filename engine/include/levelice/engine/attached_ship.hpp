@@ -251,6 +251,10 @@ class AttachedShip {
   const ForceBuffers& forces() const { return sim_->forces(); }
   /// Bending failures since the last call (time, wedge outline, area).
   std::vector<BreakEvent> take_breaks() { return action_->take_breaks(); }
+  /// Turns the break log on or off (AttachOptions::log_breaks; a
+  /// StandaloneWorld starts with it off).  A log that is on and never taken
+  /// grows by each break's outline.
+  void set_log_breaks(bool keep) { action_->set_log_breaks(keep); }
   /// The ice edge for drawing (earth frame x, y; draw it at the body's
   /// height): ice_edge().polyline() gives its nodes from head to tail.
   /// Not for an open-water scenario (ice_sheet.open_water): throws std::logic_error.
