@@ -241,6 +241,8 @@ struct WedgeScratch {
   std::vector<Box2> blocks, groups;
   std::vector<NodeId> cand, hits, back, fwd, win, kept;
   std::vector<std::uint32_t> near_edges;
+  std::vector<Crossing> xs;
+  std::vector<SeqItem> seq;
   // set membership by node id: mark[id] == stamp (the hits, then the kept nodes)
   std::vector<std::uint32_t> mark;
   std::uint32_t stamp = 0;
@@ -253,8 +255,6 @@ struct WedgeScratch {
     for (NodeId id : ids) mark[id] = stamp;
   }
   bool marked(NodeId id) const { return mark[id] == stamp; }
-  std::vector<Crossing> xs;
-  std::vector<SeqItem> seq;
 };
 
 /// The edge segments that touch the wedge D (its box through the edge's

@@ -3,6 +3,33 @@
 
 namespace levelice::render::detail {
 
+// GLSL pieces shared by the programs below (spliced in as string literals)
+//  - surface_light: diffuse sun + sky/ground ambient + a small highlight of a
+//    surface of colour rgb at p with the unit normal n, highlight ^32 (needs u_eye,
+//    u_view_dir, u_persp, u_sun);
+//  - water_and_haze: under water a step at the surface, then darker with
+//    depth (1 / (1 + a + a^2 / 2) for exp(-a): exp is costly in llvmpipe),
+//    and haze with distance (needs u_eye, u_sky, u_fog, u_water).
+#define LEVELICE_GLSL_SURFACE_LIGHT \
+  "vec3 surface_light(vec3 rgb, vec3 p, vec3 n) {\n" \
+  "  vec3 V = normalize(mix(-u_view_dir, u_eye - p, u_persp));\n" \
+  "  n = dot(n, V) < 0.0 ? -n : n;\n" \
+  "  float diff = max(dot(n, u_sun), 0.0);\n" \
+  "  vec3 ambient = mix(vec3(0.40, 0.41, 0.44), vec3(0.66, 0.72, 0.80), 0.5 + 0.5 * n.z);\n" \
+  "  float h = max(dot(n, normalize(u_sun + V)), 0.0);\n" \
+  "  h *= h; h *= h; h *= h; h *= h; h *= h;\n" \
+  "  return rgb * (0.62 * ambient + 0.62 * diff * vec3(1.0, 0.97, 0.92)) + vec3(0.10 * h);\n" \
+  "}\n"
+#define LEVELICE_GLSL_WATER_AND_HAZE \
+  "vec3 water_and_haze(vec3 col, vec3 p) {\n" \
+  "  float a = max(-p.z, 0.0) * 0.4;\n" \
+  "  float under = p.z < 0.0 ? 0.5 + 0.42 * (1.0 - 1.0 / (1.0 + a + 0.5 * a * a)) : 0.0;\n" \
+  "  col = mix(col, u_water, under);\n" \
+  "  vec3 d = u_eye - p;\n" \
+  "  float q = 1.0 + dot(d, d) * u_fog;\n" \
+  "  return mix(u_sky, col, 1.0 / (q * q));\n" \
+  "}\n"
+
 const char* const kLitVertex = R"(#version 450 core
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_nrm;
@@ -41,23 +68,12 @@ uniform vec3 u_sky;
 uniform float u_fog;
 uniform vec3 u_water;
 out vec4 v_col;
+)" LEVELICE_GLSL_SURFACE_LIGHT LEVELICE_GLSL_WATER_AND_HAZE R"(
 void main() {
   vec4 w = u_model * vec4(a_pos, 1.0);
   vec3 p = w.xyz;
-  vec3 V = normalize(mix(-u_view_dir, u_eye - p, u_persp));
   vec3 n = normalize(mat3(u_model) * a_nrm);
-  n = dot(n, V) < 0.0 ? -n : n;
-  float diff = max(dot(n, u_sun), 0.0);
-  vec3 ambient = mix(vec3(0.40, 0.41, 0.44), vec3(0.66, 0.72, 0.80), 0.5 + 0.5 * n.z);
-  float h = max(dot(n, normalize(u_sun + V)), 0.0);
-  h *= h; h *= h; h *= h; h *= h; h *= h;   // ^32
-  vec3 col = a_col.rgb * (0.62 * ambient + 0.62 * diff * vec3(1.0, 0.97, 0.92)) + vec3(0.10 * h);
-  float a = max(-p.z, 0.0) * 0.4;
-  float under = p.z < 0.0 ? 0.5 + 0.42 * (1.0 - 1.0 / (1.0 + a + 0.5 * a * a)) : 0.0;
-  col = mix(col, u_water, under);
-  vec3 d = u_eye - p;
-  float q = 1.0 + dot(d, d) * u_fog;
-  v_col = vec4(mix(u_sky, col, 1.0 / (q * q)), 1.0);
+  v_col = vec4(water_and_haze(surface_light(a_col.rgb, p, n), p), 1.0);
   gl_Position = u_viewproj * w;
 }
 )";
@@ -89,18 +105,12 @@ uniform float u_persp;
 uniform vec3 u_sun;
 out vec3 v_pos;
 out vec4 v_col;
+)" LEVELICE_GLSL_SURFACE_LIGHT R"(
 void main() {
   vec4 w = u_model * vec4(a_pos, 1.0);
   vec3 p = w.xyz;
   v_pos = p;
-  vec3 V = normalize(mix(-u_view_dir, u_eye - p, u_persp));
-  vec3 n = normalize(mat3(u_model) * a_nrm);
-  n = dot(n, V) < 0.0 ? -n : n;
-  float diff = max(dot(n, u_sun), 0.0);
-  vec3 ambient = mix(vec3(0.40, 0.41, 0.44), vec3(0.66, 0.72, 0.80), 0.5 + 0.5 * n.z);
-  float h = max(dot(n, normalize(u_sun + V)), 0.0);
-  h *= h; h *= h; h *= h; h *= h; h *= h;   // ^32
-  v_col = vec4(a_col.rgb * (0.62 * ambient + 0.62 * diff * vec3(1.0, 0.97, 0.92)) + vec3(0.10 * h), 1.0);
+  v_col = vec4(surface_light(a_col.rgb, p, normalize(mat3(u_model) * a_nrm)), 1.0);
   gl_Position = u_viewproj * w;
 }
 )";
@@ -113,16 +123,8 @@ uniform vec3 u_sky;
 uniform float u_fog;
 uniform vec3 u_water;
 out vec4 o_col;
-void main() {
-  // under water: a step at the surface, then darker with depth
-  // (1 / (1 + a + a^2 / 2) for exp(-a): exp is costly in llvmpipe)
-  float a = max(-v_pos.z, 0.0) * 0.4;
-  float under = v_pos.z < 0.0 ? 0.5 + 0.42 * (1.0 - 1.0 / (1.0 + a + 0.5 * a * a)) : 0.0;
-  vec3 col = mix(v_col.rgb, u_water, under);
-  vec3 d = u_eye - v_pos;
-  float q = 1.0 + dot(d, d) * u_fog;
-  o_col = vec4(mix(u_sky, col, 1.0 / (q * q)), 1.0);
-}
+)" LEVELICE_GLSL_WATER_AND_HAZE R"(
+void main() { o_col = vec4(water_and_haze(v_col.rgb, v_pos), 1.0); }
 )";
 
 // the intact ice's top: a flat plane, so its lighting is one colour
@@ -191,5 +193,8 @@ void main() {
   o_col = vec4(v_col.rgb, v_col.a * c.x * c.y);
 }
 )";
+
+#undef LEVELICE_GLSL_SURFACE_LIGHT
+#undef LEVELICE_GLSL_WATER_AND_HAZE
 
 }  // namespace levelice::render::detail

@@ -75,6 +75,21 @@ bool same_loads(const IceLoads& a, const IceLoads& b) {
   return true;
 }
 
+
+/// A straight 500 m sheet of ice of `thickness` 2 m ahead of the hull's
+/// stem, its edge at `edge_deg` to the course, nodes 0.1 m apart.
+IceSheet sheet_ahead(const Hull& hull, double thickness, double edge_deg) {
+  IceProperties ice;
+  ice.thickness = thickness;
+  return IceSheet::straight(IceModel::make(ice, WaterProperties{}), Vec2(hull.x_max() + 2.0, 0), 0.0,
+                            deg(edge_deg), 500.0, 0.1);
+}
+
+/// The wavering course of the cache and commit tests at time t: 5 m/s
+/// ahead, sway and yaw oscillating.
+Pose2 wavering_pose(double t) { return {5.0 * t, 0.8 * std::sin(0.3 * t), 0.02 * std::sin(0.2 * t)}; }
+Twist2 wavering_twist(double t) { return {5.0, 0.24 * std::cos(0.3 * t), 0.004 * std::cos(0.2 * t)}; }
+
 }  // namespace
 
 TEST_CASE("nearest_segment and contains through memos give the scans' answers along wandering points",
@@ -183,10 +198,7 @@ TEST_CASE("the hull's query grid gives the scans' answers bit for bit", "[hull][
 TEST_CASE("the contact cache finds the plain search's contacts along a transit with breaks",
           "[contacts][fast]") {
   const Hull hull = test::tor_viking_like_hull();
-  IceProperties ice;
-  ice.thickness = 0.5;
-  IceSheet sheet = IceSheet::straight(IceModel::make(ice, WaterProperties{}),
-                                      Vec2(hull.x_max() + 2.0, 0), 0.0, deg(10), 500.0, 0.1);
+  IceSheet sheet = sheet_ahead(hull, 0.5, 10);
   // a wavering course (surge, sway, yaw), several evaluations per step at
   // nearby poses as the stepper makes them, and a far jump now and then
   const double dt = 0.01;
@@ -196,8 +208,8 @@ TEST_CASE("the contact cache finds the plain search's contacts along a transit w
   std::size_t breaks = 0;
   for (int k = 1; k <= 1200; ++k) {
     const double t = k * dt;
-    const Pose2 pose{5.0 * t, 0.8 * std::sin(0.3 * t), 0.02 * std::sin(0.2 * t)};
-    const Twist2 nu{5.0, 0.24 * std::cos(0.3 * t), 0.004 * std::cos(0.2 * t)};
+    const Pose2 pose = wavering_pose(t);
+    const Twist2 nu = wavering_twist(t);
     sheet.prepare(hull, pose, 2.0);
     IceEvaluation ev;
     for (int it = 0; it < 3; ++it) {
@@ -328,10 +340,7 @@ TEST_CASE("the contact cache's reused key order and the chords' kept sector widt
   // radius changes: the walks' ends are kept or found again), commits with
   // breaks and clearing in between (the edge changes: sorted again)
   const Hull hull = test::tor_viking_like_hull();
-  IceProperties ice;
-  ice.thickness = 0.6;
-  IceSheet sheet = IceSheet::straight(IceModel::make(ice, WaterProperties{}),
-                                      Vec2(hull.x_max() + 2.0, 0), 0.0, deg(-15), 500.0, 0.1);
+  IceSheet sheet = sheet_ahead(hull, 0.6, -15);
   ContactCache cache;
   LoadsMemo memo;
   ContactSet fast;
@@ -380,10 +389,7 @@ TEST_CASE("the contact cache's reused key order and the chords' kept sector widt
 TEST_CASE("the sheet's commit through the evaluations' memos edits the edge as the plain commit does",
           "[breaking][fast]") {
   const Hull hull = test::tor_viking_like_hull();
-  IceProperties ice;
-  ice.thickness = 0.5;
-  IceSheet sheet = IceSheet::straight(IceModel::make(ice, WaterProperties{}),
-                                      Vec2(hull.x_max() + 2.0, 0), 0.0, deg(10), 500.0, 0.1);
+  IceSheet sheet = sheet_ahead(hull, 0.5, 10);
   // a wavering course with a few evaluations per step (the memos warm up
   // at poses near the commit's), committed by the sheet (CommitMemos) and,
   // on a copy of the edge, by the plain commit_step
@@ -394,8 +400,8 @@ TEST_CASE("the sheet's commit through the evaluations' memos edits the edge as t
   long different = 0;
   for (int k = 1; k <= 1000; ++k) {
     const double t = k * dt;
-    const Pose2 pose{5.0 * t, 0.8 * std::sin(0.3 * t), 0.02 * std::sin(0.2 * t)};
-    const Twist2 nu{5.0, 0.24 * std::cos(0.3 * t), 0.004 * std::cos(0.2 * t)};
+    const Pose2 pose = wavering_pose(t);
+    const Twist2 nu = wavering_twist(t);
     sheet.prepare(hull, pose, 2.0);
     for (int it = 0; it < 2; ++it)
       sheet.evaluate(hull, Pose2{pose.x + jitter(rng), pose.y + jitter(rng), pose.psi}, nu);

@@ -48,9 +48,6 @@ struct CommitStats {
   double area_removed = 0;         ///< m^2
 };
 
-/// Commits one step: breaks every zone whose FV >= Pf (loads from
-/// evaluate_icebreaking at the same pose and velocity), then clears crushed
-/// ice.  Appends the breaks to `events` (if given).
 /// The memos of the evaluations, for commit_step's hull tests of the same
 /// nodes (each may be null): a speed-up only, the same answers.
 struct CommitMemos {
@@ -58,6 +55,9 @@ struct CommitMemos {
   LoadsMemo* loads = nullptr;         ///< its per-node nearest-segment memos
 };
 
+/// Commits one step: breaks every zone whose FV >= Pf (loads from
+/// evaluate_icebreaking at the same pose and velocity), then clears crushed
+/// ice.  Appends the breaks to `events` (if given).
 CommitStats commit_step(IceEdge& edge, const Hull& hull,
                         const ContactSet& contacts, const IceLoads& loads, const Pose2& pose,
                         const Twist2& nu, double time, std::vector<BreakEvent>* events,
