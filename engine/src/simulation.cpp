@@ -106,9 +106,10 @@ void ShipSimulation::reevaluate(KinematicState& s) {
 }
 
 void ShipSimulation::advance(const KinematicState& s, const ControlState& c, double h,
-                             Advance& a, const Vec3* predictor) const {
+                             Advance& a, const Vec3* predictor, Until until) const {
   a.iterations = 0;
   a.converged = true;
+  a.stopped = false;
   a.residual = 0;
   if (scenario_.motion.mode == MotionSpec::Mode::towed) {
     // prescribed motion: constant speed along the initial heading
@@ -130,14 +131,19 @@ void ShipSimulation::advance(const KinematicState& s, const ControlState& c, dou
   // with the predictor nu_dot(k+1) = nu_dot(k), the others with M^-1 x
   const Vec3& a0 = predictor ? *predictor : s.nu_dot;
   const ForceIteration it = iterate_force(
-      mass_ * a0, length, opt.tolerance, opt.max_iterations, [&](const Vec3& x, int i) {
+      mass_ * a0, length, opt.tolerance, opt.max_iterations,
+      [&](const Vec3& x, int i) {
         const KinematicState trial = newmark_advance(s, i == 0 ? a0 : Vec3(mass_inv_ * x), h);
         a.forces = assemble_forces(ctx_, trial, c, &a.eval);
         ++profile_.evaluations;
         return a.forces.total;
+      },
+      [&](int) {
+        return until == Until::evaluated || (until == Until::failure && ratio_of(a.eval) >= 1.0);
       });
   a.iterations = it.iterations;
   a.converged = it.converged;
+  a.stopped = it.stopped;
   a.residual = it.residual;
   const Vec3 acc = mass_inv_ * it.force;
   a.state = newmark_advance(s, acc, h);
@@ -197,31 +203,42 @@ ShipSimulation::Advance& ShipSimulation::advance_to_failure(const KinematicState
   StageClock clock(timing_);
   const StepperOptions& opt = scenario_.stepper;
   const double start_ratio = ratio_of(eval_);   // FV/Pf at s, after the last commit
+  // a failure inside (0, h] is located (MODEL.md decision 14): the whole
+  // step is then iterated only until an evaluation shows it (its end is
+  // the bracket's upper end, and committed only if no sub-step replaces it)
+  const bool may_locate = opt.locate_breaks && start_ratio < 1.0 && st.located_breaks < 4;
   Advance* a = &adv_a_;
-  advance(s, controls_, h, *a);
+  advance(s, controls_, h, *a, nullptr, may_locate ? Until::failure : Until::converged);
   st.iterations += a->iterations;
-  st.converged = st.converged && a->converged;
-  st.residual = a->residual;
   taken = h;
-  if (opt.locate_breaks && ratio_of(a->eval) >= 1.0 && start_ratio < 1.0 && st.located_breaks < 4) {
+  if (may_locate && ratio_of(a->eval) >= 1.0) {
     // a zone failed within (0, h]: commit at the first failure, not at the end (break_location.hpp)
     FailureBracket bracket{0, h, start_ratio - 1, ratio_of(a->eval) - 1};
     Advance* b = &adv_b_;
-    // each sub-step's first trial: nu_dot(k+1) interpolated between the
-    // step's start and its end (the whole step's converged value)
+    // each sub-step's trial: nu_dot(k+1) interpolated between the step's
+    // start and its end (M^-1 of the whole step's last force), one
+    // evaluation (its g is all the search uses)
     const Vec3 a_start = s.nu_dot, a_end = a->state.nu_dot;
     taken = locate_failure(
         bracket, 1e-3 * opt.dt, 8,
         [&](double f) {
           const Vec3 pred = a_start + (f / h) * (a_end - a_start);
-          advance(s, controls_, f, *b, &pred);
+          advance(s, controls_, f, *b, &pred, Until::evaluated);
           st.iterations += b->iterations;
-          st.converged = st.converged && b->converged;
           return ratio_of(b->eval) - 1;
         },
         [&] { std::swap(a, b); }, opt.break_tolerance);
     ++st.located_breaks;
   }
+  if (a->stopped) {
+    // the advance to commit, iterated to Eq. 35 from the force its
+    // evaluation gave (M^-1 tau as the predictor: the plain iteration's next trial)
+    const Vec3 pred = a->state.nu_dot;
+    advance(s, controls_, taken, *a, &pred);
+    st.iterations += a->iterations;
+  }
+  st.converged = st.converged && a->converged;
+  st.residual = a->residual;
   clock.lap(profile_.iterate_s);
   return *a;
 }

@@ -591,6 +591,36 @@ TEST_CASE("forgetting far ice and the stage clock change nothing in a run", "[si
   CHECK(pb.ice.contacts_s < 0.01 * pa.ice.contacts_s);   // (the constructor's evaluation only)
 }
 
+TEST_CASE("a located break is committed at its failure load from a converged sub-step", "[simulation][ice]") {
+  // The sub-steps that locate a failure are evaluated once each, and the
+  // whole step only until an evaluation shows it (MODEL.md decision 14):
+  // the one committed must still meet Eq. 35, and the wedge leave at
+  // FV >= Pf, within the break tolerance of it unless the bracket closed
+  // first (a failure load crossed by a jump, as a node enters the contact).
+  const Scenario sc = level_ice_scenario(5.5, 0.01);
+  ShipSimulation sim(sc);
+  const double tol = sc.stepper.break_tolerance;
+  REQUIRE(tol > 0);
+  long located = 0, breaks = 0, within = 0;
+  for (int k = 0; k < 1500; ++k) {
+    sim.step();
+    const StepStats& st = sim.last_step();
+    if (st.located_breaks == 0) continue;
+    located += st.located_breaks;
+    CHECK(st.converged);
+    CHECK(st.residual < sc.stepper.tolerance);
+    for (const BreakEvent& e : sim.last_step_breaks()) {
+      ++breaks;
+      CHECK(e.vertical_force >= e.failure_load);
+      if (e.vertical_force <= (1 + tol + 1e-4) * e.failure_load) ++within;
+    }
+  }
+  WARN("located " << located << ", breaks " << breaks << ", within the tolerance " << within);
+  CHECK(located > 100);
+  CHECK(sim.counters().nonconverged_steps == 0);
+  CHECK(within > breaks / 2);
+}
+
 TEST_CASE("last_step_breaks holds the step's bending failures, and only them", "[simulation][fast]") {
   // 5 s into 0.6 m ice at 5.5 m/s: many breaks, each reported by exactly the
   // step whose time span (t - dt, t] holds its (located) failure time

@@ -11,6 +11,7 @@
 #include "levelice/ice/geometry.hpp"
 
 #include <algorithm>
+#include <utility>
 #include <cmath>
 
 namespace levelice {
@@ -37,6 +38,7 @@ struct ForceIteration {
   bool converged = false;      ///< Eq. 35 met within max_iterations
   double residual = 0;         ///< Eq. 35 at the last evaluation
   Vec3 force = Vec3::Zero();   ///< tau of the last evaluation
+  bool stopped = false;        ///< left unconverged because stop(i) asked
 };
 
 /// The iteration of one Newmark step (paper Eq. 35; MODEL.md section 12,
@@ -56,9 +58,13 @@ struct ForceIteration {
 /// few evaluations.  A force that jumps between two trial states as a node
 /// enters and leaves a contact has no fixed point; such a step is reported
 /// as not converged.
-template <class Evaluate>
+///
+/// `stop(i)`, asked after each evaluation i that has not converged, ends the
+/// iteration there when it returns true (`stopped`; e.g. a trial whose only
+/// use is the evaluation itself).  The overload without it never stops.
+template <class Evaluate, class Stop>
 ForceIteration iterate_force(const Vec3& x0, double length, double tolerance, int max_iterations,
-                             Evaluate&& evaluate) {
+                             Evaluate&& evaluate, Stop&& stop) {
   constexpr double kMinRelaxation = 0.01, kMaxRelaxation = 4.0;
   ForceIteration out;
   Vec3 x = x0, r_prev = Vec3::Zero();
@@ -76,6 +82,10 @@ ForceIteration iterate_force(const Vec3& x0, double length, double tolerance, in
       out.converged = true;
       break;
     }
+    if (stop(i)) {
+      out.stopped = true;
+      break;
+    }
     if (i > 0) {
       const Vec3 dr = r - r_prev;
       const double dd = dot(dr, dr);
@@ -86,6 +96,13 @@ ForceIteration iterate_force(const Vec3& x0, double length, double tolerance, in
     else x += w * r;
   }
   return out;
+}
+
+template <class Evaluate>
+ForceIteration iterate_force(const Vec3& x0, double length, double tolerance, int max_iterations,
+                             Evaluate&& evaluate) {
+  return iterate_force(x0, length, tolerance, max_iterations, std::forward<Evaluate>(evaluate),
+                       [](int) { return false; });
 }
 
 }  // namespace levelice

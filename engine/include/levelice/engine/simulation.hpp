@@ -14,9 +14,12 @@
 //                             until |tau(i) - tau(i-1)| / |tau(i)| < eps
 //                             (norm of F1, F2, F6/Lpp);
 //                           if some zone's FV >= Pf at the end and not at the
-//                           start (MODEL.md §8, §10.2): locate the fraction f
-//                           at which the first zone reaches FV = Pf
-//                           (break_location.hpp) and take only f
+//                           start (MODEL.md §8, §10.2; the iteration stops at
+//                           the first evaluation that shows it): locate the
+//                           fraction f at which the first zone reaches
+//                           FV = Pf (break_location.hpp; one evaluation per
+//                           trial) and take only f, the advance taken
+//                           iterated to Eq. 35 before it is committed
 //     commit_ice            wedges break, crushed ice clears (IceSheet::commit)
 //     accept                the state and forces of what was taken; after a
 //                           commit that changed the ice, nu_dot re-evaluated
@@ -152,8 +155,14 @@ class ShipSimulation {
     IceEvaluation eval;
     int iterations = 0;
     bool converged = true;
+    bool stopped = false;   ///< left unconverged on purpose (Until); converged before a commit
     double residual = 0;
   };
+  /// How far advance() iterates: to Eq. 35's convergence; or only until an
+  /// evaluation shows a zone at FV >= Pf (a step whose failure is then
+  /// located); or one evaluation (a trial of the location, whose g is all
+  /// that is used unless it is the one committed).
+  enum class Until { converged, failure, evaluated };
   // the stages of step(), in order (the design note above)
   void hold_controls(double t);
   void prepare_ice();
@@ -166,7 +175,7 @@ class ShipSimulation {
   /// Advances s by h into `a` (whose buffers are reused): the Newmark iteration.
   /// `predictor`: nu_dot(k+1) of the first trial (nu_dot(k) when null)
   void advance(const KinematicState& s, const ControlState& c, double h, Advance& a,
-               const Vec3* predictor = nullptr) const;
+               const Vec3* predictor = nullptr, Until until = Until::converged) const;
   void reevaluate(KinematicState& s);
   void check_finite(const KinematicState& s, const ForceBuffers& f) const;
 
