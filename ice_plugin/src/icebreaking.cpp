@@ -61,9 +61,13 @@ double contact_area_linear(double d0, double d1, double len, double phi, double 
 
 namespace {
 
+// (No default member initializers: ZoneAccumulator's fixed entries are not
+// built for every evaluation; an entry is set whole when a segment is first
+// touched, by start().)
 struct SegmentAccumulator {
   std::size_t segment;
-  double area = 0, area_s = 0, depth = 0, s_lo = 1e300, s_hi = -1e300;
+  double area, area_s, depth, s_lo, s_hi;
+  static SegmentAccumulator start(std::size_t j) { return {j, 0, 0, 0, 1e300, -1e300}; }
 };
 
 // The segments a zone touches, in the order first touched (a few: kept on
@@ -81,8 +85,8 @@ struct ZoneAccumulator {
       if (fixed[i].segment == j) { last = i; return fixed[i]; }
     for (auto& a : extra)
       if (a.segment == j) return a;
-    if (n < kFixed) { fixed[n] = SegmentAccumulator{j}; last = n; return fixed[n++]; }
-    extra.push_back({j});
+    if (n < kFixed) { fixed[n] = SegmentAccumulator::start(j); last = n; return fixed[n++]; }
+    extra.push_back(SegmentAccumulator::start(j));
     return extra.back();
   }
   template <class F> void for_each(F&& f) const {
@@ -110,9 +114,12 @@ struct AreaLaw { double h, ramp; };
   SegmentAccumulator& a = za.at(j);
   a.area += area;
   a.area_s += area * 0.5 * (s0 + s1);
-  a.depth = std::max({a.depth, d0, d1});
-  a.s_lo = std::min({a.s_lo, s0, s1});
-  a.s_hi = std::max({a.s_hi, s0, s1});
+  // (std::max({x, y, z}) and std::min as two-argument calls: the same
+  // comparisons in the same order, the first extreme element kept; the
+  // initializer list's max_element compiled to a loop)
+  a.depth = std::max(std::max(a.depth, d0), d1);
+  a.s_lo = std::min(std::min(a.s_lo, s0), s1);
+  a.s_hi = std::max(std::max(a.s_hi, s0), s1);
 }
 
 [[gnu::noinline]] void integrate_piece(const Hull& hull, const AreaLaw& law, const Vec2& q0, const Vec2& q1,
