@@ -68,6 +68,12 @@ class WedgeIndex {
     } else {
       c1_ = c1; r1_ = r1; c2_ = c2; r2_ = r2;
       rmin_ = std::min(r1, r2);
+      u_ = c2_ - c1_;
+      L_ = u_.norm();
+      uh_ = u_ / L_;
+      k_ = (r2_ - r1_) / L_;
+      root_ = std::sqrt(std::max(1e-300, 1 - k_ * k_));
+      dr_ = r2_ - r1_;
     }
     const std::size_t N = D_.size();
     double lmax = 0, lmin = 1e300;
@@ -161,23 +167,26 @@ class WedgeIndex {
   static constexpr std::size_t kBlock = 8, kGroup = 8;   // edges a run, runs a group
 
   // min over lambda in [0, 1] of |p - c(lambda)| - r(lambda) (convex in lambda)
+  // (what does not depend on p, u_ to dr_, is computed once, by the
+  // constructor, with the same operations: the same values)
   double shape_distance(const Vec2& p) const {
     if (single_) return (p - c1_).norm() - r1_;
-    const Vec2 u = c2_ - c1_;
-    const double L = u.norm();
-    const Vec2 uh = u / L;
     const Vec2 w = p - c1_;
-    const double along = w.dot(uh), h = std::abs(cross(uh, w));
-    const double k = (r2_ - r1_) / L;   // |k| < 1: neither disk holds the other
-    double lam = (along + k * h / std::sqrt(std::max(1e-300, 1 - k * k))) / L;
+    const double along = w.dot(uh_), h = std::abs(cross(uh_, w));
+    double lam = (along + k_ * h / root_) / L_;
     lam = std::clamp(lam, 0.0, 1.0);
-    return (w - lam * u).norm() - (r1_ + lam * (r2_ - r1_));
+    return (w - lam * u_).norm() - (r1_ + lam * dr_);
   }
 
   const std::vector<Vec2>& D_;
   bool single_ = false, certified_ = false;
   Vec2 c1_{0, 0}, c2_{0, 0};
   double r1_ = 0, r2_ = 0, rmin_ = 0, sagitta_ = 0;
+  // shape_distance's constants (two disks): u = c2 - c1, L = |u|, uh = u / L,
+  // k = (r2 - r1) / L (|k| < 1: neither disk holds the other),
+  // root = sqrt(max(1e-300, 1 - k^2)), dr = r2 - r1
+  Vec2 u_{0, 0}, uh_{0, 0};
+  double L_ = 1, k_ = 0, root_ = 1, dr_ = 0;
   Box2 box_;
   std::vector<Box2>& blocks_;   // the box of each run of kBlock edges, inflated by 2e-6 m
   std::vector<Box2>& groups_;   // the box of each kGroup runs' boxes
