@@ -104,12 +104,11 @@ struct AreaLaw { double h, ramp; };
 
 // (Inlined into the zone's loop and integrate_split's one-segment case, the
 // common ones; integrate_piece calls it out of line for the rest.)
-[[gnu::always_inline]] inline void integrate_piece_inline(const Hull& hull, const AreaLaw& law, const Vec2& q0,
-                                                          const Vec2& q1, std::size_t j, ZoneAccumulator& za) {
+// The piece's part past its ends' s (along segment j's t from its start)
+// and depth d (max(0, -(q - a) . n)): the zone's loop has them already.
+[[gnu::always_inline]] inline void accumulate_piece(const Hull& hull, const AreaLaw& law, double s0, double d0,
+                                                    double s1, double d1, std::size_t j, ZoneAccumulator& za) {
   const HullSegment& sg = hull.segment(j);
-  const double s0 = (q0 - sg.a).dot(sg.t), s1 = (q1 - sg.a).dot(sg.t);
-  const double d0 = std::max(0.0, -(q0 - sg.a).dot(sg.n));
-  const double d1 = std::max(0.0, -(q1 - sg.a).dot(sg.n));
   const double area = (s0 - s1) * area_linear(d0, d1, 1.0, sg.sin_phi, sg.cos_phi, law.h, law.ramp);
   SegmentAccumulator& a = za.at(j);
   a.area += area;
@@ -120,6 +119,15 @@ struct AreaLaw { double h, ramp; };
   a.depth = std::max(std::max(a.depth, d0), d1);
   a.s_lo = std::min(std::min(a.s_lo, s0), s1);
   a.s_hi = std::max(std::max(a.s_hi, s0), s1);
+}
+
+[[gnu::always_inline]] inline void integrate_piece_inline(const Hull& hull, const AreaLaw& law, const Vec2& q0,
+                                                          const Vec2& q1, std::size_t j, ZoneAccumulator& za) {
+  const HullSegment& sg = hull.segment(j);
+  const double s0 = (q0 - sg.a).dot(sg.t), s1 = (q1 - sg.a).dot(sg.t);
+  const double d0 = std::max(0.0, -(q0 - sg.a).dot(sg.n));
+  const double d1 = std::max(0.0, -(q1 - sg.a).dot(sg.n));
+  accumulate_piece(hull, law, s0, d0, s1, d1, j, za);
 }
 
 [[gnu::noinline]] void integrate_piece(const Hull& hull, const AreaLaw& law, const Vec2& q0, const Vec2& q1,
@@ -393,13 +401,10 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
   out.area = 0;
   out.zones.resize(contacts.zones.size());
   ZoneAccumulator za;
-  // arc length along the waterline (counter-clockwise from node 0) of a
-  // point whose nearest segment is j, and the signed step between two
+  // the signed step between two arc lengths along the waterline
+  // (counter-clockwise from node 0; a point's arc is worked out in the
+  // zone's loop)
   const double perimeter = hull.perimeter();
-  auto hull_arc = [&](const Vec2& p_B, std::size_t j) {
-    const HullSegment& sg = hull.segment(j);
-    return hull.arc_start(j) + std::clamp((p_B - sg.a).dot(sg.t), 0.0, sg.length);
-  };
   auto arc_step = [&](double from, double to) {
     // fmod(x, P) is x itself for |x| < P (exactly): called only beyond
     double d = to - from;
@@ -458,20 +463,38 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
       return k >= first_node && k - first_node < n_znodes ? znodes[k - first_node] : IceEdge::kNone;
     };
     auto nearest_k = [&](std::size_t k) { return nearest(path[k], node_at(k), 2 * kz + (k == 0 ? 0 : 1)); };
+    // Each point's s along its nearest segment j (hull_arc's, before the
+    // clamp) and depth d are what integrate_piece_inline computes for a
+    // piece on j ending or starting there (the same expressions: the same
+    // values), so they are computed once a point and kept for the next
+    // piece; hull_arc inlined for that.
     std::size_t j_prev = n_path == 0 ? 0 : nearest_k(0);
-    double arc_prev = n_path == 0 ? 0 : hull_arc(path[0], j_prev);
+    double arc_prev = 0, s_prev = 0, d_prev = 0;
+    if (n_path != 0) {
+      const HullSegment& sg = hull.segment(j_prev);
+      const Vec2 r = path[0] - sg.a;
+      s_prev = r.dot(sg.t);
+      d_prev = std::max(0.0, -r.dot(sg.n));
+      arc_prev = hull.arc_start(j_prev) + std::clamp(s_prev, 0.0, sg.length);
+    }
     std::size_t k_prev = 0;
     for (std::size_t k = 1; k < n_path; ++k) {
       const std::size_t j = nearest_k(k);
-      const double arc = hull_arc(path[k], j);
+      const HullSegment& sg = hull.segment(j);
+      const Vec2 r = path[k] - sg.a;
+      const double s = r.dot(sg.t);
+      const double arc = hull.arc_start(j) + std::clamp(s, 0.0, sg.length);   // hull_arc(path[k], j)
       if (k + 1 < n_path && arc_step(arc_prev, arc) > 0) continue;   // steps back
+      const double d = std::max(0.0, -r.dot(sg.n));
       if (j == j_prev)   // (integrate_split's first case, without the call)
-        integrate_piece_inline(hull, law, path[k_prev], path[k], j, za);
+        accumulate_piece(hull, law, s_prev, d_prev, s, d, j, za);
       else
         integrate_split(hull, law, path[k_prev], path[k], j_prev, j, 0, za);
       j_prev = j;
       arc_prev = arc;
       k_prev = k;
+      s_prev = s;
+      d_prev = d;
     }
 
     Vec2 normal_sum_B(0, 0);   // sum of Fcr n over the zone: where the zone pushes
