@@ -506,7 +506,9 @@ std::size_t clear_crushed_ice(IceEdge& edge, const Hull& hull, const ContactSet&
       return hull.nearest_segment(p_B, memos.loads->nodes[id]);
     return hull.nearest_segment(p_B);
   };
-  std::vector<IceEdge::NodeId> moved_ids;
+  // (the buffer kept from call to call, one per thread: no allocation once warm)
+  thread_local std::vector<IceEdge::NodeId> moved_ids;
+  moved_ids.clear();
   for (const ContactZone& z : contacts.zones) {
     for (IceEdge::NodeId id : z.nodes) {
       if (!edge.alive(id)) continue;
