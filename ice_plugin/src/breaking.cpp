@@ -264,6 +264,22 @@ struct WedgeScratch {
     for (NodeId id : ids) mark[id] = stamp;
   }
   bool marked(NodeId id) const { return mark[id] == stamp; }
+  // WedgeIndex::inside(position(id)) by node id, for one wedge: in_val[id]
+  // when in_stamp[id] == in_gen (a node is the start of its segment and the
+  // end of the one before: its test is done once)
+  std::vector<std::uint32_t> in_stamp;
+  std::vector<char> in_val;
+  std::uint32_t in_gen = 0;
+  void new_inside_memo(std::size_t pool) {
+    if (in_stamp.size() < pool) {
+      in_stamp.resize(pool, 0);
+      in_val.resize(pool, 0);
+    }
+    if (++in_gen == 0) {   // wrapped: start the stamps again
+      std::fill(in_stamp.begin(), in_stamp.end(), 0);
+      in_gen = 1;
+    }
+  }
 };
 
 /// The edge segments that touch the wedge D (its box through the edge's
@@ -275,11 +291,19 @@ void segments_in_wedge(const IceEdge& edge, const WedgeIndex& index, const std::
   std::vector<std::uint32_t>& near_edges = sc.near_edges;
   std::vector<NodeId>& cand = sc.cand;
   edge.query_segments_unsorted(dbox, cand);
+  sc.new_inside_memo(edge.pool_size());
+  auto inside = [&](NodeId id) {   // index.inside(edge.position(id)), through sc's memo
+    if (sc.in_stamp[id] == sc.in_gen) return sc.in_val[id] != 0;
+    const bool v = index.inside(edge.position(id));
+    sc.in_stamp[id] = sc.in_gen;
+    sc.in_val[id] = v ? 1 : 0;
+    return v;
+  };
   auto seg_hits_D = [&](NodeId id) {
     const NodeId nx = edge.next(id);
     if (nx == IceEdge::kNone) return false;
     const Vec2 a = edge.position(id), b = edge.position(nx);
-    if (index.inside(a) || index.inside(b)) return true;
+    if (inside(id) || inside(nx)) return true;
     if (index.misses(a, b)) return false;
     index.edges(a, b, near_edges);
     for (std::uint32_t e : near_edges) {
@@ -333,10 +357,18 @@ void boundary_crossings(const IceEdge& edge, const std::vector<NodeId>& win,
   std::vector<std::uint32_t>& near_edges = sc.near_edges;
   std::vector<Crossing>& xs = sc.xs;
   xs.clear();
+  // index.deep_inside(position(win[deep_at])) == deep_val when deep_at is
+  // set: a segment's end is the next one's start (its test is done once)
+  std::size_t deep_at = win.size();
+  bool deep_val = false;
   for (std::size_t i = 0; i + 1 < win.size(); ++i) {
     if (!sc.marked(win[i])) continue;   // (not a hit)
     const Vec2 a = edge.position(win[i]), bb = edge.position(win[i + 1]);
-    if (index.deep_inside(a) && index.deep_inside(bb)) continue;   // (no crossing)
+    if (deep_at == i ? deep_val : index.deep_inside(a)) {
+      deep_val = index.deep_inside(bb);
+      deep_at = i + 1;
+      if (deep_val) continue;   // (both ends deep inside: no crossing)
+    }
     const Vec2 d = bb - a;
     index.edges(a, bb, near_edges);
     for (std::uint32_t e : near_edges) {
