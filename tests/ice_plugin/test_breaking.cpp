@@ -154,3 +154,31 @@ TEST_CASE("a long prescribed transit: 10 000 breaks, no self-intersection, no ic
   CHECK(in_channel == 0);
   CHECK(in_hull < 200);   // only the ice being crushed now, at the bow
 }
+
+// remove_wedge keeps a memo of its inside tests by node id from call to call
+// (WedgeScratch, a new stamp for every wedge): a wedge on an edge whose ids
+// an earlier, different wedge tested must give, bit for bit, what it gives
+// with nothing before it.  (A stale memo would change the segments found
+// wholly inside the wedge, which do not change the edge that results: the
+// segments crossing its boundary are found by the crossing tests, not by
+// the memo.  So this checks that nothing else carries over.)
+TEST_CASE("remove_wedge gives the same edge whatever wedge came before it", "[breaking][wedge]") {
+  IceEdge base = refined_line(0.1);
+  // a ragged edge: every node near the middle moved off the line
+  for (IceEdge::NodeId k = base.next(base.head()); base.next(k) != IceEdge::kNone; k = base.next(k)) {
+    const Vec2 p = base.position(k);
+    if (std::abs(p.x()) < 10) base.move(k, Vec2(p.x(), 0.3 * std::sin(3 * p.x())));
+  }
+  const Vec2 c(0.3, 0.2);
+  const IceEdge::NodeId start = node_near(base, Vec2(0.3, 0));
+  IceEdge first = base, other = base, again = base;
+  std::vector<Vec2> piece_first, piece_again;
+  const double area_first = remove_wedge(first, start, c, 3.0, c, 3.0, &piece_first);
+  // a smaller wedge on the same ids, then the first wedge again
+  CHECK(remove_wedge(other, start, c, 1.5, c, 1.5, nullptr) > 0);
+  const double area_again = remove_wedge(again, start, c, 3.0, c, 3.0, &piece_again);
+  CHECK(area_first > 0);
+  CHECK(area_again == area_first);
+  CHECK(piece_again == piece_first);
+  CHECK(again.polyline() == first.polyline());
+}
