@@ -68,6 +68,12 @@ class WedgeIndex {
     } else {
       c1_ = c1; r1_ = r1; c2_ = c2; r2_ = r2;
       rmin_ = std::min(r1, r2);
+      u_ = c2_ - c1_;
+      L_ = u_.norm();
+      uh_ = u_ / L_;
+      k_ = (r2_ - r1_) / L_;
+      root_ = std::sqrt(std::max(1e-300, 1 - k_ * k_));
+      dr_ = r2_ - r1_;
     }
     const std::size_t N = D_.size();
     double lmax = 0, lmin = 1e300;
@@ -161,23 +167,26 @@ class WedgeIndex {
   static constexpr std::size_t kBlock = 8, kGroup = 8;   // edges a run, runs a group
 
   // min over lambda in [0, 1] of |p - c(lambda)| - r(lambda) (convex in lambda)
+  // (what does not depend on p, u_ to dr_, is computed once, by the
+  // constructor, with the same operations: the same values)
   double shape_distance(const Vec2& p) const {
     if (single_) return (p - c1_).norm() - r1_;
-    const Vec2 u = c2_ - c1_;
-    const double L = u.norm();
-    const Vec2 uh = u / L;
     const Vec2 w = p - c1_;
-    const double along = w.dot(uh), h = std::abs(cross(uh, w));
-    const double k = (r2_ - r1_) / L;   // |k| < 1: neither disk holds the other
-    double lam = (along + k * h / std::sqrt(std::max(1e-300, 1 - k * k))) / L;
+    const double along = w.dot(uh_), h = std::abs(cross(uh_, w));
+    double lam = (along + k_ * h / root_) / L_;
     lam = std::clamp(lam, 0.0, 1.0);
-    return (w - lam * u).norm() - (r1_ + lam * (r2_ - r1_));
+    return (w - lam * u_).norm() - (r1_ + lam * dr_);
   }
 
   const std::vector<Vec2>& D_;
   bool single_ = false, certified_ = false;
   Vec2 c1_{0, 0}, c2_{0, 0};
   double r1_ = 0, r2_ = 0, rmin_ = 0, sagitta_ = 0;
+  // shape_distance's constants (two disks): u = c2 - c1, L = |u|, uh = u / L,
+  // k = (r2 - r1) / L (|k| < 1: neither disk holds the other),
+  // root = sqrt(max(1e-300, 1 - k^2)), dr = r2 - r1
+  Vec2 u_{0, 0}, uh_{0, 0};
+  double L_ = 1, k_ = 0, root_ = 1, dr_ = 0;
   Box2 box_;
   std::vector<Box2>& blocks_;   // the box of each run of kBlock edges, inflated by 2e-6 m
   std::vector<Box2>& groups_;   // the box of each kGroup runs' boxes
@@ -255,6 +264,22 @@ struct WedgeScratch {
     for (NodeId id : ids) mark[id] = stamp;
   }
   bool marked(NodeId id) const { return mark[id] == stamp; }
+  // WedgeIndex::inside(position(id)) by node id, for one wedge: in_val[id]
+  // when in_stamp[id] == in_gen (a node is the start of its segment and the
+  // end of the one before: its test is done once)
+  std::vector<std::uint32_t> in_stamp;
+  std::vector<char> in_val;
+  std::uint32_t in_gen = 0;
+  void new_inside_memo(std::size_t pool) {
+    if (in_stamp.size() < pool) {
+      in_stamp.resize(pool, 0);
+      in_val.resize(pool, 0);
+    }
+    if (++in_gen == 0) {   // wrapped: start the stamps again
+      std::fill(in_stamp.begin(), in_stamp.end(), 0);
+      in_gen = 1;
+    }
+  }
 };
 
 /// The edge segments that touch the wedge D (its box through the edge's
@@ -266,11 +291,19 @@ void segments_in_wedge(const IceEdge& edge, const WedgeIndex& index, const std::
   std::vector<std::uint32_t>& near_edges = sc.near_edges;
   std::vector<NodeId>& cand = sc.cand;
   edge.query_segments_unsorted(dbox, cand);
+  sc.new_inside_memo(edge.pool_size());
+  auto inside = [&](NodeId id) {   // index.inside(edge.position(id)), through sc's memo
+    if (sc.in_stamp[id] == sc.in_gen) return sc.in_val[id] != 0;
+    const bool v = index.inside(edge.position(id));
+    sc.in_stamp[id] = sc.in_gen;
+    sc.in_val[id] = v ? 1 : 0;
+    return v;
+  };
   auto seg_hits_D = [&](NodeId id) {
     const NodeId nx = edge.next(id);
     if (nx == IceEdge::kNone) return false;
     const Vec2 a = edge.position(id), b = edge.position(nx);
-    if (index.inside(a) || index.inside(b)) return true;
+    if (inside(id) || inside(nx)) return true;
     if (index.misses(a, b)) return false;
     index.edges(a, b, near_edges);
     for (std::uint32_t e : near_edges) {
@@ -324,10 +357,18 @@ void boundary_crossings(const IceEdge& edge, const std::vector<NodeId>& win,
   std::vector<std::uint32_t>& near_edges = sc.near_edges;
   std::vector<Crossing>& xs = sc.xs;
   xs.clear();
+  // index.deep_inside(position(win[deep_at])) == deep_val when deep_at is
+  // set: a segment's end is the next one's start (its test is done once)
+  std::size_t deep_at = win.size();
+  bool deep_val = false;
   for (std::size_t i = 0; i + 1 < win.size(); ++i) {
     if (!sc.marked(win[i])) continue;   // (not a hit)
     const Vec2 a = edge.position(win[i]), bb = edge.position(win[i + 1]);
-    if (index.deep_inside(a) && index.deep_inside(bb)) continue;   // (no crossing)
+    if (deep_at == i ? deep_val : index.deep_inside(a)) {
+      deep_val = index.deep_inside(bb);
+      deep_at = i + 1;
+      if (deep_val) continue;   // (both ends deep inside: no crossing)
+    }
     const Vec2 d = bb - a;
     index.edges(a, bb, near_edges);
     for (std::uint32_t e : near_edges) {
@@ -497,7 +538,9 @@ std::size_t clear_crushed_ice(IceEdge& edge, const Hull& hull, const ContactSet&
       return hull.nearest_segment(p_B, memos.loads->nodes[id]);
     return hull.nearest_segment(p_B);
   };
-  std::vector<IceEdge::NodeId> moved_ids;
+  // (the buffer kept from call to call, one per thread: no allocation once warm)
+  thread_local std::vector<IceEdge::NodeId> moved_ids;
+  moved_ids.clear();
   for (const ContactZone& z : contacts.zones) {
     for (IceEdge::NodeId id : z.nodes) {
       if (!edge.alive(id)) continue;
