@@ -351,12 +351,34 @@ bool Hull::band_parity(const Vec2& p) const {
 }
 
 bool Hull::contains_search(const Vec2& p, ContainsMemo& m) const {
-  // contains()'s quick answers first (not remembered)
+  // the distances below are computed within far less than 1e-9 m per metre
+  // of coordinates: the allowance covers their rounding
+  const double slack = 1e-9 * (1.0 + radius_ + std::abs(p.x()) + std::abs(p.y()));
+  // contains()'s quick answers first, remembered too: outside the box, a
+  // point keeps the answer while it stays outside (it moves by less than
+  // how far it is beyond one of the box's sides); in a cell that is surely
+  // inside or outside, while it moves by less than the cell's lower bound
+  // dlo of the distance to the waterline, less 1e-9 m (it stays on its side
+  // and farther than 1e-9 m from the waterline, whichever cell it reaches)
   if (p.x() <= bounds_.lo.x() || p.x() >= bounds_.hi.x() || p.y() <= bounds_.lo.y() ||
-      p.y() >= bounds_.hi.y())
+      p.y() >= bounds_.hi.y()) {
+    const double out = std::max(std::max(bounds_.lo.x() - p.x(), p.x() - bounds_.hi.x()),
+                                std::max(bounds_.lo.y() - p.y(), p.y() - bounds_.hi.y()));
+    m.p = p;
+    m.radius = out - slack;
+    m.hull = uid_;
+    m.inside = false;
     return false;
+  }
   const long c = grid_.cell(p);
-  if (c >= 0 && grid_.side[static_cast<std::size_t>(c)] != 0) return grid_.side[static_cast<std::size_t>(c)] == 1;
+  if (c >= 0 && grid_.side[static_cast<std::size_t>(c)] != 0) {
+    const std::size_t k = static_cast<std::size_t>(c);
+    m.p = p;
+    m.radius = static_cast<double>(grid_.dlo[k]) - kBoundaryTol - slack;
+    m.hull = uid_;
+    m.inside = grid_.side[k] == 1;
+    return m.inside;
+  }
   bool in;
   double d = 0;
   if (c < 0) {
@@ -376,7 +398,6 @@ bool Hull::contains_search(const Vec2& p, ContainsMemo& m) const {
     in = parity && min_d2 > kBoundaryTol * kBoundaryTol;
     d = std::sqrt(min_d2);
   }
-  const double slack = 1e-9 * (1.0 + radius_ + std::abs(p.x()) + std::abs(p.y()));
   m.p = p;
   m.radius = d - kBoundaryTol - slack;
   m.hull = uid_;

@@ -156,12 +156,14 @@ TEST_CASE("contains through a memo remembers contains() and nearest_segment()'s 
       Hull::ContainsMemo m;
       const bool in = h.contains(p, m);
       if (in != h.contains(p) || in != h.contains_scan(p)) ++mismatches;
-      if (m.hull == 0) continue;   // answered by the grid: not remembered
-      ++remembered;
+      if (m.hull == 0) ++mismatches;   // every test is remembered
       double d = -1;
       h.nearest_segment(p, &d);
       const double slack = 1e-9 * (1.0 + h.radius() + std::abs(p.x()) + std::abs(p.y()));
-      if (m.p != p || m.inside != in || m.radius != d - 1e-9 - slack) ++mismatches;
+      if (m.p != p || m.inside != in || m.radius > d - 1e-9 - slack) ++mismatches;
+      // searched near the waterline: the distance itself; answered by the
+      // box or the grid: a lower bound of it
+      if (m.radius == d - 1e-9 - slack) ++remembered;
     }
     CHECK(mismatches == 0);
     CHECK(remembered > 10000);

@@ -72,8 +72,10 @@ class Hull {
   /// the waterline (where contains() is dear): a point farther than D from
   /// the waterline keeps its side, and its distance stays above 1e-9 m,
   /// while it moves by less than D - 1e-9 m (less an allowance for
-  /// rounding).  Tests away from the waterline (the grid answers them at
-  /// once) are not remembered.
+  /// rounding).  Tests away from the waterline, which the box or the grid
+  /// answer at once, are remembered too, for a smaller D: how far the point
+  /// lies beyond a side of the box, or the grid cell's lower bound of the
+  /// distance to the waterline.
   /// (The memo's test is inline; past it, contains_search out of line.)
   bool contains(const Vec2& p_B, ContainsMemo& memo) const {
     if (memo.hull == uid_ && (p_B - memo.p).norm() < memo.radius) return memo.inside;
