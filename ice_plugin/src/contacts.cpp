@@ -232,7 +232,7 @@ void find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose, Con
                    ContactSet& out) {
   cache.follow(edge, hull);
   double delta = cache.valid_ ? cache.bound(pose) : 0;
-  if (!cache.valid_ || delta >= 0.75 * cache.margin_) {
+  if (!cache.valid_ || delta >= 0.9 * cache.margin_) {
     cache.rebuild(edge, hull, pose);
     delta = cache.bound(pose);
   }

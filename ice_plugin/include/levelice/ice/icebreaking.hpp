@@ -82,13 +82,13 @@ ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pos
 /// inside deeper than delta is still inside.  A search tests the kept nodes
 /// with d <= delta.  Nodes edited since the rebuild (read from the edge's
 /// edit log) are classified the same way, at the rebuild's pose, and their
-/// older entries dropped; a search rebuilds once delta reaches 3M/4 or stale
+/// older entries dropped; a search rebuilds once delta reaches 9M/10 or stale
 /// entries pile up.  Both bounds carry a 1e-6 m allowance for
 /// rounding, so the contact set is exactly find_contacts' (same nodes,
 /// same zones in the same order, same paths).
 class ContactCache {
  public:
-  explicit ContactCache(double margin_m = 0.5) : margin_(margin_m) {}
+  explicit ContactCache(double margin_m = 0.4) : margin_(margin_m) {}
   /// Reads the edge's edit log up to now and classifies the edited nodes
   /// (cheap; searches do it too).
   void follow(const IceEdge& edge, const Hull& hull);
