@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -160,13 +161,47 @@ TEST_CASE("contains through a memo remembers contains() and nearest_segment()'s 
       double d = -1;
       h.nearest_segment(p, &d);
       const double slack = 1e-9 * (1.0 + h.radius() + std::abs(p.x()) + std::abs(p.y()));
-      if (m.p != p || m.inside != in || m.radius > d - 1e-9 - slack) ++mismatches;
-      // searched near the waterline: the distance itself; answered by the
-      // box or the grid: a lower bound of it
+      // searched near the waterline: the distance less 1e-9 m; answered by
+      // the grid: its lower bound of the distance, less 1e-9 m; by the box:
+      // how far beyond its side (at most the distance: the hull is inside)
+      if (m.p != p || m.inside != in || m.radius > d - slack) ++mismatches;
       if (m.radius == d - 1e-9 - slack) ++remembered;
     }
     CHECK(mismatches == 0);
     CHECK(remembered > 10000);
+  }
+}
+
+TEST_CASE("contains through a memo: the answer holds out to the remembered radius of the box and the grid",
+          "[hull][fast]") {
+  // the box's and the grid's quick answers are remembered with a radius of
+  // their own (how far beyond a side of the box, the cell's dlo): every
+  // point nearer than it to the tested one must have the same answer
+  for (const Hull& h : {test::tor_viking_like_hull(), concave_hull(), test::wedge_hull(deg(30))}) {
+    std::mt19937_64 rng(17);
+    const Box2& b = h.bounds();
+    std::uniform_real_distribution<double> ux(b.lo.x() - 3, b.hi.x() + 3), uy(b.lo.y() - 3, b.hi.y() + 3);
+    std::uniform_real_distribution<double> angle(0, 2 * std::numbers::pi), frac(0.9, 1.0);
+    long quick = 0, mismatches = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const Vec2 p(ux(rng), uy(rng));
+      Hull::ContainsMemo m;
+      const bool in = h.contains(p, m);
+      if (in != h.contains_scan(p) || m.hull == 0) ++mismatches;
+      if (!(m.radius > 0)) continue;
+      double d = -1;
+      h.nearest_segment(p, &d);
+      const double slack = 1e-9 * (1.0 + h.radius() + std::abs(p.x()) + std::abs(p.y()));
+      if (m.radius != d - 1e-9 - slack) ++quick;
+      for (int k = 0; k < 8; ++k) {   // out to (just inside) the radius, all around
+        const double a = angle(rng), r = (k == 0 ? 0.999999 : frac(rng)) * m.radius;
+        const Vec2 q = p + r * Vec2(std::cos(a), std::sin(a));
+        Hull::ContainsMemo again = m;
+        if (h.contains_scan(q) != in || h.contains(q) != in || h.contains(q, again) != in) ++mismatches;
+      }
+    }
+    CHECK(mismatches == 0);
+    CHECK(quick > 5000);
   }
 }
 
