@@ -88,6 +88,19 @@ IceSheet sheet_ahead(const Hull& hull, double thickness, double edge_deg) {
 
 /// The wavering course of the cache and commit tests at time t: 5 m/s
 /// ahead, sway and yaw oscillating.
+/// Uniform random points in the hull's box grown by 3 m on every side (x
+/// drawn before y).
+struct AroundHull {
+  std::uniform_real_distribution<double> x, y;
+  explicit AroundHull(const Hull& h)
+      : x(h.bounds().lo.x() - 3, h.bounds().hi.x() + 3), y(h.bounds().lo.y() - 3, h.bounds().hi.y() + 3) {}
+  Vec2 operator()(std::mt19937_64& rng) {
+    const double px = x(rng);
+    const double py = y(rng);
+    return {px, py};
+  }
+};
+
 Pose2 wavering_pose(double t) { return {5.0 * t, 0.8 * std::sin(0.3 * t), 0.02 * std::sin(0.2 * t)}; }
 Twist2 wavering_twist(double t) { return {5.0, 0.24 * std::cos(0.3 * t), 0.004 * std::cos(0.2 * t)}; }
 
@@ -97,15 +110,14 @@ TEST_CASE("nearest_segment and contains through memos give the scans' answers al
           "[hull][fast]") {
   for (const Hull& h : {test::tor_viking_like_hull(), concave_hull(), test::wedge_hull(deg(30))}) {
     std::mt19937_64 rng(11);
-    const Box2& b = h.bounds();
-    std::uniform_real_distribution<double> ux(b.lo.x() - 3, b.hi.x() + 3), uy(b.lo.y() - 3, b.hi.y() + 3);
+    AroundHull around(h);
     std::uniform_real_distribution<double> unit(-1, 1);
     std::uniform_int_distribution<int> scale(0, 9);
     long mismatches = 0;
     for (int walk = 0; walk < 400; ++walk) {
       Hull::NearestMemo memo;
       Hull::ContainsMemo inside_memo;
-      Vec2 p(ux(rng), uy(rng));
+      Vec2 p = around(rng);
       if (walk % 4 == 0) p = h.node(static_cast<std::size_t>(walk) % h.size());   // from a node
       for (int i = 0; i < 100; ++i) {
         // steps from 1e-9 m to 1 m, and now and then the point itself again
@@ -179,12 +191,11 @@ TEST_CASE("contains through a memo: the answer holds out to the remembered radiu
   // point nearer than it to the tested one must have the same answer
   for (const Hull& h : {test::tor_viking_like_hull(), concave_hull(), test::wedge_hull(deg(30))}) {
     std::mt19937_64 rng(17);
-    const Box2& b = h.bounds();
-    std::uniform_real_distribution<double> ux(b.lo.x() - 3, b.hi.x() + 3), uy(b.lo.y() - 3, b.hi.y() + 3);
+    AroundHull around(h);
     std::uniform_real_distribution<double> angle(0, 2 * std::numbers::pi), frac(0.9, 1.0);
     long quick = 0, mismatches = 0;
     for (int i = 0; i < 20000; ++i) {
-      const Vec2 p(ux(rng), uy(rng));
+      const Vec2 p = around(rng);
       Hull::ContainsMemo m;
       const bool in = h.contains(p, m);
       if (in != h.contains_scan(p) || m.hull == 0) ++mismatches;
@@ -208,12 +219,11 @@ TEST_CASE("contains through a memo: the answer holds out to the remembered radiu
 TEST_CASE("the hull's query grid gives the scans' answers bit for bit", "[hull][fast]") {
   for (const Hull& h : {test::tor_viking_like_hull(), concave_hull(), test::wedge_hull(deg(30))}) {
     std::mt19937_64 rng(42);
-    const Box2& b = h.bounds();
-    std::uniform_real_distribution<double> ux(b.lo.x() - 3, b.hi.x() + 3), uy(b.lo.y() - 3, b.hi.y() + 3);
+    AroundHull around(h);
     std::uniform_real_distribution<double> small(-1e-6, 1e-6), step(-0.3, 0.3);
     long inside = 0, mismatches = 0;
     for (int i = 0; i < 40000; ++i) {
-      Vec2 p(ux(rng), uy(rng));
+      Vec2 p = around(rng);
       if (i % 4 == 0) {   // on and very near the waterline, where the grid has to fall back
         const HullSegment& s = h.segment(static_cast<std::size_t>(i / 4) % h.size());
         p = s.a + (0.37 * s.length) * s.t + small(rng) * s.n;

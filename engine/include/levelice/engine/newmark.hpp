@@ -11,8 +11,8 @@
 #include "levelice/ice/geometry.hpp"
 
 #include <algorithm>
-#include <utility>
 #include <cmath>
+#include <utility>
 
 namespace levelice {
 
