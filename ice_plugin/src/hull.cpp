@@ -262,6 +262,37 @@ void Hull::build_grid() {
     g.tlist.insert(g.tlist.end(), touch[c].begin(), touch[c].end());
     g.tstart[c + 1] = static_cast<std::uint32_t>(g.tlist.size());
   }
+  // supporting segments (see hull.hpp), and for each cell near the
+  // waterline the one of its list that the cell's centre lies farthest
+  // beyond (none when no segment of the list supports the hull).  A segment
+  // is taken when no node lies more than 1e-12 m per metre of the hull's
+  // size beyond its line (a convex waterline: every segment; rounding puts
+  // its neighbours' nodes a hair off the line); eta keeps the largest
+  // excess, so the hull lies within eta of its inner side exactly.
+  const double eta_limit = 1e-12 * (1.0 + radius_);
+  support_eta_.assign(segments_.size(), -1.0);
+  for (std::size_t j = 0; j < segments_.size(); ++j) {
+    const HullSegment& sg = segments_[j];
+    double eta = 0;
+    for (const Vec2& x : nodes_) {
+      eta = std::max(eta, (x - sg.a).dot(sg.n));
+      if (eta > eta_limit) break;
+    }
+    if (eta <= eta_limit) support_eta_[j] = eta;
+  }
+  g.support.assign(cells, kNoSupport);
+  for (std::size_t c = 0; c < cells; ++c) {
+    if (g.side[c] != 0) continue;
+    const long i = static_cast<long>(c) % g.nx, k = static_cast<long>(c) / g.nx;
+    const Vec2 centre(g.x0 + (static_cast<double>(i) + 0.5) * g.h, g.y0 + (static_cast<double>(k) + 0.5) * g.h);
+    double best = -std::numeric_limits<double>::infinity();
+    for (std::uint32_t t = g.start[c]; t < g.start[c + 1]; ++t) {
+      const std::uint32_t j = g.list[t];
+      if (support_eta_[j] < 0) continue;
+      const double e = (centre - segments_[j].a).dot(segments_[j].n) - support_eta_[j];
+      if (e > best) { best = e; g.support[c] = j; }
+    }
+  }
   grid_ = std::move(g);
 }
 
@@ -324,6 +355,11 @@ bool Hull::contains(const Vec2& p) const {
   if (c < 0) return contains_scan(p);
   const std::uint8_t side = grid_.side[static_cast<std::size_t>(c)];
   if (side != 0) return side == 1;
+  // beyond a supporting line by more than the tolerance (and the rounding
+  // of the product): outside, as the parity below would find
+  double e;
+  if (beyond_support(p, static_cast<std::size_t>(c), kBoundaryTol + 1e-9 * (1.0 + radius_ + std::abs(p.x()) + std::abs(p.y())), e))
+    return false;
   // near the waterline: contains_scan's parity over the band's segments, and
   // its distance test only when inside: the nearest segment (in the cell's
   // list) is within 1e-9 m exactly when one of the band's is (a segment
@@ -378,6 +414,16 @@ bool Hull::contains_search(const Vec2& p, ContainsMemo& m) const {
     m.hull = uid_;
     m.inside = grid_.side[k] == 1;
     return m.inside;
+  }
+  // near the waterline but beyond a supporting line: outside, and the
+  // answer holds while the point moves by less than how far beyond it is
+  double e;
+  if (c >= 0 && beyond_support(p, static_cast<std::size_t>(c), kBoundaryTol + slack, e)) {
+    m.p = p;
+    m.radius = e - kBoundaryTol - slack;
+    m.hull = uid_;
+    m.inside = false;
+    return false;
   }
   bool in;
   double d = 0;

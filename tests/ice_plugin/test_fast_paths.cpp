@@ -158,6 +158,7 @@ TEST_CASE("contains through a memo remembers contains() and nearest_segment()'s 
           "[hull][fast]") {
   // a miss near the waterline searches once for both (issue 20): the memo
   // it leaves must be the one of contains(p) and nearest_segment(p, &d)
+  // (always inside; outside, unless beyond a supporting line)
   for (const Hull& h : {test::tor_viking_like_hull(), concave_hull(), test::wedge_hull(deg(30))}) {
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> near(-0.3, 0.3), along(0, 1), tiny(-1e-8, 1e-8);
@@ -177,10 +178,12 @@ TEST_CASE("contains through a memo remembers contains() and nearest_segment()'s 
       // the grid: its lower bound of the distance, less 1e-9 m; by the box:
       // how far beyond its side (at most the distance: the hull is inside)
       if (m.p != p || m.inside != in || m.radius > d - slack) ++mismatches;
-      if (m.radius == d - 1e-9 - slack) ++remembered;
+      // (inside: outside points beyond a supporting line are answered
+      // without the search, their memo's radius how far beyond it they are)
+      if (in && m.radius == d - 1e-9 - slack) ++remembered;
     }
     CHECK(mismatches == 0);
-    CHECK(remembered > 10000);
+    CHECK(remembered > 5000);
   }
 }
 
@@ -213,6 +216,42 @@ TEST_CASE("contains through a memo: the answer holds out to the remembered radiu
     }
     CHECK(mismatches == 0);
     CHECK(quick > 5000);
+  }
+}
+
+TEST_CASE("contains beyond a supporting line of the waterline gives the scan's answer", "[hull][fast]") {
+  // (issue 20) a point near the waterline but beyond the line of a segment
+  // that supports the hull is answered outside without the crossing parity.
+  // Which segments support: all of a convex waterline; of the L-shaped one
+  // all but the two of its notch (y = 6 from x = 40 to 12, x = 12 from
+  // y = 6 to 14), whose lines cut through the hull
+  const Hull tv = test::tor_viking_like_hull();
+  for (std::size_t j = 0; j < tv.size(); ++j) CHECK(tv.supports(j));
+  const Hull l = concave_hull();
+  for (std::size_t j = 0; j < l.size(); ++j) CHECK(l.supports(j) == (j != 3 && j != 4));
+  // points at every decade of distance from 1e-10 m to 1 m on both sides of
+  // every segment, along it and past its ends: the answers with and without
+  // a memo are the scan's, and a memo's answer holds within its radius
+  for (const Hull& h : {tv, l, test::wedge_hull(deg(30))}) {
+    std::mt19937_64 rng(23);
+    std::uniform_real_distribution<double> along(-0.2, 1.2), unit(0, 1);
+    long outside = 0, mismatches = 0;
+    for (int i = 0; i < 60000; ++i) {
+      const HullSegment& s = h.segment(static_cast<std::size_t>(i) % h.size());
+      const double off = std::pow(10.0, -10.0 + 10.0 * unit(rng)) * (i % 2 == 0 ? 1.0 : -1.0);
+      const Vec2 p = s.a + (along(rng) * s.length) * s.t + off * s.n;
+      Hull::ContainsMemo m;
+      const bool in = h.contains(p, m);
+      if (in != h.contains_scan(p) || h.contains(p) != in) ++mismatches;
+      outside += !in;
+      if (m.radius > 0) {
+        const Vec2 q = p + (0.999 * m.radius) * Vec2(std::cos(i * 0.7), std::sin(i * 0.7));
+        Hull::ContainsMemo again = m;
+        if (h.contains_scan(q) != in || h.contains(q, again) != in) ++mismatches;
+      }
+    }
+    CHECK(mismatches == 0);
+    CHECK(outside > 25000);
   }
 }
 

@@ -108,6 +108,10 @@ class Hull {
   }
   /// Nearest point on the boundary.
   Vec2 closest_boundary_point(const Vec2& p_B) const;
+  /// True when segment j supports the hull: the whole waterline lies on the
+  /// inner side of its line (every segment of a convex waterline does).
+  /// contains() answers a point beyond such a line at once.
+  bool supports(std::size_t j) const { return support_eta_[j] >= 0; }
   /// True when p_B is surely outside the hull and farther than `m` (m) from
   /// the waterline, by the grid alone (cheap; false when in doubt).
   bool outside_by_more_than(const Vec2& p_B, double m) const {
@@ -167,6 +171,7 @@ class Hull {
     std::vector<std::uint32_t> tstart, tlist;  // per cell: the segments touching it
     std::vector<float> dlo;             // per cell: a lower bound of the distance to the waterline
     std::vector<float> dfar;            // per cell: a lower bound of the distance to the segments not in its list
+    std::vector<std::uint32_t> support; // per cell near the waterline: a supporting segment (kNoSupport: none)
     long cell(const Vec2& p) const {    // -1 outside the grid
       const double fx = (p.x() - x0) / h, fy = (p.y() - y0) / h;
       if (!(fx >= 0 && fy >= 0 && fx < static_cast<double>(nx) && fy < static_cast<double>(ny))) return -1;
@@ -175,6 +180,24 @@ class Hull {
   };
   Grid grid_;
   void build_grid();
+  // Supporting lines: segment j supports the hull when the whole waterline
+  // lies on its inner side, (x - a_j) . n_j <= support_eta_[j] for every
+  // node x (eta_j >= 0, within rounding of 0; kNoSupport in the grid where
+  // no segment of a cell's list does).  A point with (p - a_j) . n_j - eta_j
+  // beyond the tolerance is then outside the hull, farther than that from
+  // it: contains() answers false at once (the same answer as the crossing
+  // parity's).
+  static constexpr std::uint32_t kNoSupport = 0xffffffffu;
+  std::vector<double> support_eta_;
+  // the certificate: true when p lies beyond cell k's supporting line by
+  // more than `beyond` (its distance past the line, less eta, in `e`)
+  bool beyond_support(const Vec2& p, std::size_t k, double beyond, double& e) const {
+    const std::uint32_t j = grid_.support[k];
+    if (j == kNoSupport) return false;
+    const HullSegment& sg = segments_[j];
+    e = (p - sg.a).dot(sg.n) - support_eta_[j];
+    return e > beyond;
+  }
   Box2 bounds_;
   double area_ = 0, radius_ = 0;
   std::uint64_t uid_ = 0;   // made by make(): one per hull geometry (a copy keeps it)
