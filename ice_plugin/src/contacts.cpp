@@ -8,6 +8,7 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace levelice {
@@ -238,28 +239,61 @@ void find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose, Con
   }
   const PoseFrame fr(pose);
   std::vector<IceEdge::NodeId>& inside = cache.inside_;
+  auto is_inside = [&](IceEdge::NodeId id) {
+    return id != IceEdge::kNone && id < cache.in_stamp_.size() && cache.in_stamp_[id] == cache.in_count_;
+  };
+  // A repeat of the last search (the Newmark iteration's next trial of the
+  // same step) in the same edge and cache, at a pose whose points moved by
+  // less than the last search's slack: every node keeps its answer, so the
+  // inside nodes are the last search's, in its key order (sorted_, marked
+  // by in_stamp_).  The move of a point within rho_ + margin_ of the
+  // origin (every cached node: within the margin of the waterline at the
+  // rebuild, which the pose has since left by less than the margin), half
+  // the slack allowed for rounding.
+  if (cache.last_ok_ && cache.last_edge_ == edge.uid() && cache.last_edits_ == edge.edit_count() &&
+      cache.last_hull_ == hull.uid() && cache.last_rebuilds_ == cache.rebuilds_) {
+    const Pose2& q = cache.last_pose_;
+    const double move = std::hypot(pose.x - q.x, pose.y - q.y);
+    const double mu = move + std::abs(pose.psi - q.psi) * (cache.rho_ + cache.margin_ + move);
+    if (mu < 0.5 * cache.last_slack_) {
+      inside.assign(cache.sorted_.begin(), cache.sorted_.end());
+      out.candidates = 0;
+      ++cache.repeated_;
+      build_zones(edge, hull, fr, inside, is_inside, out);
+      return;
+    }
+  }
   inside.clear();
   long tested = 0;
+  double slack = std::numeric_limits<double>::infinity();   // this search's (see above)
   auto test = [&](IceEdge::NodeId id) {
     ++tested;
     const Vec2 p = fr.to_body(edge.position(id));
-    if (id < cache.contains_.size() ? hull.contains(p, cache.contains_[id]) : hull.contains(p))
+    double s = 0;
+    if (id < cache.contains_.size() ? hull.contains(p, cache.contains_[id], s) : hull.contains(p))
       inside.push_back(id);
+    slack = std::min(slack, s);
   };
   // outside (or on the waterline) at the rebuild: tested if they can have
-  // come in; inside deeper than the pose can have moved: inside still
+  // come in; inside deeper than the pose can have moved: inside still.
+  // (An untested node keeps its answer while the pose moves by less than
+  // its d less delta: the slack's other part.)
   for (const ContactCache::Entry& e : cache.near_) {
-    if (e.d > delta) break;
+    if (e.d > delta) { slack = std::min(slack, e.d - delta); break; }
     if (cache.gen_[e.id] == e.gen) test(e.id);
   }
   for (const ContactCache::Entry& e : cache.added_) {
-    if (e.d > delta) break;
+    if (e.d > delta) { slack = std::min(slack, e.d - delta); break; }
     if (cache.gen_[e.id] == e.gen) test(e.id);
   }
   for (const ContactCache::Entry& e : cache.inner_) {
     if (cache.gen_[e.id] != e.gen) continue;
-    if (e.d > delta) inside.push_back(e.id);
-    else test(e.id);
+    if (e.d > delta) {
+      inside.push_back(e.id);
+      slack = std::min(slack, e.d - delta);
+    } else {
+      test(e.id);
+    }
   }
   cache.tested_ += tested;
   out.candidates = static_cast<std::size_t>(tested);
@@ -288,9 +322,13 @@ void find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose, Con
     cache.sorted_edge_ = edge.uid();
     cache.sorted_edits_ = edge.edit_count();
   }
-  auto is_inside = [&](IceEdge::NodeId id) {
-    return id != IceEdge::kNone && id < cache.in_stamp_.size() && cache.in_stamp_[id] == cache.in_count_;
-  };
+  cache.last_ok_ = true;
+  cache.last_pose_ = pose;
+  cache.last_slack_ = slack;
+  cache.last_edge_ = edge.uid();
+  cache.last_edits_ = edge.edit_count();
+  cache.last_hull_ = hull.uid();
+  cache.last_rebuilds_ = cache.rebuilds_;
   build_zones(edge, hull, fr, inside, is_inside, out);
 }
 

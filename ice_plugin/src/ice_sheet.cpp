@@ -64,7 +64,7 @@ IceEvaluation IceSheet::evaluate(const Hull& hull, const Pose2& pose, const Twis
 void IceSheet::evaluate(const Hull& hull, const Pose2& pose, const Twist2& nu,
                         IceEvaluation& e) const {
   Clock::time_point t = start(timing_);
-  const long rebuilds = cache_.rebuilds();
+  const long rebuilds = cache_.rebuilds(), repeated = cache_.repeated();
   find_contacts(edge_, hull, pose, cache_, e.contacts);
   lap(timing_, t, profile_.contacts_s);
   evaluate_icebreaking(model_, hull, edge_, e.contacts, pose, nu, drift_E, e.loads, &memo_);
@@ -72,6 +72,7 @@ void IceSheet::evaluate(const Hull& hull, const Pose2& pose, const Twist2& nu,
   ++profile_.evaluations;
   profile_.tested_nodes += static_cast<long>(e.contacts.candidates);
   profile_.cache_rebuilds += cache_.rebuilds() - rebuilds;
+  profile_.repeated_searches += cache_.repeated() - repeated;
   profile_.contact_nodes += static_cast<long>(e.contacts.nodes_in_contact());
 }
 

@@ -325,6 +325,56 @@ TEST_CASE("the contact cache finds the plain search's contacts along a transit w
   CHECK(sheet.profile().tested_nodes < broadphase / 3);
 }
 
+TEST_CASE("a repeated contact search at a pose moved by micrometres finds the plain search's contacts",
+          "[contacts][fast]") {
+  // (issue 20) the Newmark iteration's next trial of a step moves the hull
+  // by well under a millimetre in an unchanged edge: the cache then takes
+  // the last search's nodes without testing them when every node's answer
+  // is sure to hold (ContactCache::repeated).  Each step here: a search at
+  // the step's pose, then repeats moved by 1e-9 .. 1e-3 m (and the like in
+  // yaw over the hull's radius), each compared with the plain search; a
+  // commit edits the edge between steps.  Cleared crushed ice lies 1e-6 m
+  // outside the waterline, so the larger moves must fall back to testing.
+  const Hull hull = test::tor_viking_like_hull();
+  IceSheet sheet = sheet_ahead(hull, 0.5, 10);
+  const double dt = 0.01;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0, 1), sign(-1, 1);
+  long compared = 0, different = 0, contacts = 0;
+  std::size_t breaks = 0;
+  for (int k = 1; k <= 800; ++k) {
+    const double t = k * dt;
+    const Pose2 pose = wavering_pose(t);
+    const Twist2 nu = wavering_twist(t);
+    sheet.prepare(hull, pose, 2.0);
+    IceEvaluation ev = sheet.evaluate(hull, pose, nu);
+    for (int it = 0; it < 4; ++it) {
+      const double move = std::pow(10.0, -9.0 + 6.0 * unit(rng));
+      const Pose2 trial{pose.x + move * sign(rng), pose.y + move * sign(rng),
+                        pose.psi + move * sign(rng) / hull.radius()};
+      ev = sheet.evaluate(hull, trial, nu);
+      const ContactSet plain = find_contacts(sheet.edge(), hull, trial);
+      ++compared;
+      if (!same_contacts(ev.contacts, plain)) ++different;
+      contacts += static_cast<long>(plain.nodes_in_contact());
+    }
+    ev = sheet.evaluate(hull, pose, nu);
+    breaks += sheet.commit(hull, ev, pose, nu, t).breaks;
+    sheet.take_breaks();
+  }
+  const long repeated = sheet.profile().repeated_searches;
+  INFO("breaks " << breaks << ", contact nodes " << contacts << ", repeated " << repeated << " of "
+                 << sheet.profile().evaluations);
+  CHECK(different == 0);
+  CHECK(breaks > 50);
+  CHECK(contacts > 5000);
+  // the small moves repeat (the trials, and the step's last search at its
+  // pose again); the first search of a step, 5 cm on, and the large moves
+  // test again
+  CHECK(repeated > compared / 4);
+  CHECK(repeated < sheet.profile().evaluations - 800);
+}
+
 TEST_CASE("the chunked broadphase returns every segment whose box meets the query", "[edge][fast]") {
   IceEdge e(Vec2(0, -50), Vec2(0, 50), 0.1);
   e.refine(Box2{Vec2(-1, -40), Vec2(1, 40)});

@@ -427,17 +427,18 @@ int main(int argc, char** argv) {
                 r.breaks, r.peak_mb);
   std::cout << "\nper-stage wall time, us per step (ShipSimulation::profile; record: time series "
                "row + steady statistics)\n";
-  std::printf("%-13s %8s %9s %8s %9s %8s %8s %8s %8s %12s\n", "case", "refine", "contacts",
-              "loads", "newmark+", "commit", "step+", "bullet", "record", "tested/eval");
+  std::printf("%-13s %8s %9s %8s %9s %8s %8s %8s %8s %12s %9s\n", "case", "refine", "contacts",
+              "loads", "newmark+", "commit", "step+", "bullet", "record", "tested/eval", "repeats");
   for (const Result& r : results) {
     const Stages s = stages(r);
-    std::printf("%-13s %8.2f %9.2f %8.2f %9.2f %8.2f %8.2f %8.2f %8.2f %12.1f\n",
+    const double evals = static_cast<double>(r.prof.ice.evaluations);
+    std::printf("%-13s %8.2f %9.2f %8.2f %9.2f %8.2f %8.2f %8.2f %8.2f %12.1f %9.3f\n",
                 r.c.name.c_str(), s.refine, s.contacts, s.loads, s.iterate_rest, s.commit,
                 s.step_rest, s.bullet, s.record,
-                r.prof.ice.evaluations ? static_cast<double>(r.prof.ice.tested_nodes) /
-                                             static_cast<double>(r.prof.ice.evaluations)
-                                       : 0);
+                evals > 0 ? static_cast<double>(r.prof.ice.tested_nodes) / evals : 0,
+                evals > 0 ? static_cast<double>(r.prof.ice.repeated_searches) / evals : 0);
   }
+  std::cout << "  repeats: the share of contact searches that took the last search's nodes untested;\n";
   std::cout << "  newmark+: the iterations less their contacts and loads (Newmark update, other "
                "forces);\n  step+: controls, checks; bullet: stepSimulation around the step.\n";
 

@@ -81,6 +81,17 @@ class Hull {
     if (memo.hull == uid_ && (p_B - memo.p).norm() < memo.radius) return memo.inside;
     return contains_search(p_B, memo);
   }
+  /// The same, and in `slack` how much farther p_B can move and keep the
+  /// answer by the memo (its radius less the distance from its point).
+  bool contains(const Vec2& p_B, ContainsMemo& memo, double& slack) const {
+    if (memo.hull == uid_) {
+      const double from = (p_B - memo.p).norm();
+      if (from < memo.radius) { slack = memo.radius - from; return memo.inside; }
+    }
+    const bool in = contains_search(p_B, memo);
+    slack = memo.radius;   // (the search remembers p_B itself)
+    return in;
+  }
   /// Index of the segment nearest to p_B and the distance to it (m).
   std::size_t nearest_segment(const Vec2& p_B, double* distance = nullptr) const;
   /// A remembered answer of nearest_segment (see the overload below).
@@ -128,6 +139,8 @@ class Hull {
   bool contains_scan(const Vec2& p_B) const;
   std::size_t nearest_scan(const Vec2& p_B, double* distance = nullptr) const;
 
+  /// One per hull geometry, made by make() (a copy keeps it).
+  std::uint64_t uid() const { return uid_; }
   const Box2& bounds() const { return bounds_; }   ///< in B
   double x_min() const { return bounds_.lo.x(); }
   double x_max() const { return bounds_.hi.x(); }

@@ -32,6 +32,7 @@ struct IceProfile {
   long contact_nodes = 0;  ///< ice nodes in contact, over all evaluations
   long tested_nodes = 0;   ///< nodes tested against the hull polygon, over all evaluations
   long cache_rebuilds = 0; ///< rebuilds of the contact cache (ContactCache)
+  long repeated_searches = 0;  ///< contact searches that took the last one's nodes untested (ContactCache)
   long commits = 0;        ///< commit() calls
   long refined_nodes = 0;  ///< nodes added by prepare()
   long forgotten_nodes = 0;  ///< nodes removed by forget_far()

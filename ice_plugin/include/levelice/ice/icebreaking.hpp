@@ -92,10 +92,11 @@ class ContactCache {
   /// Reads the edge's edit log up to now and classifies the edited nodes
   /// (cheap; searches do it too).
   void follow(const IceEdge& edge, const Hull& hull);
-  void reset() { valid_ = false; sorted_edge_ = 0; }
+  void reset() { valid_ = false; sorted_edge_ = 0; last_ok_ = false; }
   long rebuilds() const { return rebuilds_; }
   long tested() const { return tested_; }   ///< nodes tested against the hull, in all
   long reordered() const { return reordered_; }   ///< searches that took the last one's key order
+  long repeated() const { return repeated_; }     ///< searches that took the last one's nodes, untested
   /// Node id's memo of its last Hull::contains test (null: none yet), for
   /// other tests of the same node (Hull::contains(p, memo) answers as
   /// Hull::contains(p): a speed-up only).
@@ -132,7 +133,17 @@ class ContactCache {
   std::uint64_t seen_ = 0;             // edits read from the edge's log
   std::size_t stale_ = 0;              // stale entries in the lists
   std::vector<IceEdge::NodeId> segments_, inside_, edited_;
-  long rebuilds_ = 0, tested_ = 0, reordered_ = 0;
+  long rebuilds_ = 0, tested_ = 0, reordered_ = 0, repeated_ = 0;
+  // The last search, for a repeat at a pose that moved less than the
+  // search's slack: how far every node could move and keep its answer (the
+  // tested ones by their memos, the others by the bound), with the edge's
+  // state and the rebuilds then.  A repeat in the same edge, without a
+  // rebuild, whose move is less finds the same inside nodes.
+  bool last_ok_ = false;
+  Pose2 last_pose_;
+  double last_slack_ = 0;
+  std::uint64_t last_edge_ = 0, last_edits_ = 0, last_hull_ = 0;
+  long last_rebuilds_ = -1;
   void grow(std::size_t pool);
   std::uint32_t next_visit();
 };
