@@ -387,6 +387,18 @@ void boundary_crossings(const IceEdge& edge, const std::vector<NodeId>& win,
   });
 }
 
+/// std::fmod(x, n), for n > 0 integer-valued (D's vertex count): the same
+/// value, without the library call for 0 <= x < 3n (new_sequence's
+/// positions, in [n, 3n]).  There x - 2n (for x >= 2n) or x - n (for
+/// x >= n) is exact (Sterbenz: y / 2 <= x <= 2y) and in [0, n): the exact
+/// remainder x - floor(x / n) n, which is what fmod returns.
+double mod_count(double x, double n) {
+  if (!(x >= 0 && x < 3 * n)) return std::fmod(x, n);
+  if (x >= 2 * n) return x - 2 * n;
+  if (x >= n) return x - n;
+  return x;
+}
+
 /// The new sequence through the window: kept nodes, and between each entry
 /// into D and its exit D's boundary clockwise (the wedge's edge); with the
 /// old and the new path between the first entry and the last exit.  False
@@ -409,7 +421,7 @@ bool new_sequence(const IceEdge& edge, const std::vector<NodeId>& win, const std
     double best_d = 1e300;
     for (std::size_t k = cur + 1; k < xs.size(); ++k) {
       if (xs[k].entering) continue;
-      double dcw = std::fmod(c.pos - xs[k].pos + 2.0 * Nd, Nd);
+      double dcw = mod_count(c.pos - xs[k].pos + 2.0 * Nd, Nd);
       if (dcw <= 0) dcw += Nd;
       if (dcw < best_d) { best_d = dcw; best = k; }
     }
@@ -433,7 +445,7 @@ bool new_sequence(const IceEdge& edge, const std::vector<NodeId>& win, const std
     const long Nl = static_cast<long>(N);
     for (std::size_t guard = 0; guard <= N; ++guard, --k) {
       const long km = ((k % Nl) + Nl) % Nl;
-      double dk = std::fmod(c.pos - static_cast<double>(km) + 2.0 * Nd, Nd);
+      double dk = mod_count(c.pos - static_cast<double>(km) + 2.0 * Nd, Nd);
       if (dk <= 0) dk += Nd;
       if (dk >= best_d) break;
       const Vec2& v = D[static_cast<std::size_t>(km)];
