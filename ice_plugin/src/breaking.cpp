@@ -248,7 +248,8 @@ struct SeqItem {
 struct WedgeScratch {
   std::vector<Vec2> D, old_path, new_path, outline;
   std::vector<Box2> blocks, groups;
-  std::vector<NodeId> cand, hits, back, fwd, win, kept;
+  std::vector<NodeId> cand, hits, back, fwd, win, kept, gone;
+  std::vector<Vec2> run;
   std::vector<std::uint32_t> near_edges;
   std::vector<Crossing> xs;
   std::vector<SeqItem> seq;
@@ -494,12 +495,19 @@ void apply_sequence(IceEdge& edge, const std::vector<NodeId>& win, const std::ve
   for (const SeqItem& it : seq)
     if (it.id != IceEdge::kNone) kept.push_back(it.id);
   sc.mark_all(kept, edge.pool_size());
+  std::vector<NodeId>& gone = sc.gone;
+  gone.clear();
   for (std::size_t i = 1; i + 1 < win.size(); ++i)
-    if (!sc.marked(win[i])) edge.erase(win[i]);
+    if (!sc.marked(win[i])) gone.push_back(win[i]);
+  edge.erase_nodes(gone);   // (erase() of each, in window order)
+  // each run of new points after the node before it (insert_after of each)
+  std::vector<Vec2>& run = sc.run;
   NodeId last = win.front();
-  for (std::size_t i = 1; i < seq.size(); ++i) {
-    if (seq[i].id != IceEdge::kNone) last = seq[i].id;
-    else last = edge.insert_after(last, seq[i].p);
+  for (std::size_t i = 1; i < seq.size();) {
+    if (seq[i].id != IceEdge::kNone) { last = seq[i++].id; continue; }
+    run.clear();
+    for (; i < seq.size() && seq[i].id == IceEdge::kNone; ++i) run.push_back(seq[i].p);
+    last = edge.insert_run_after(last, run.data(), run.size());
   }
 }
 

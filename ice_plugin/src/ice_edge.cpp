@@ -336,6 +336,21 @@ std::size_t IceEdge::refine(const Box2& box) {
 }
 
 IceEdge::NodeId IceEdge::insert_after(NodeId id, const Vec2& p) {
+  return insert_one(id, p, true);
+}
+
+IceEdge::NodeId IceEdge::insert_run_after(NodeId id, const Vec2* pts, std::size_t n) {
+  for (std::size_t k = 0; k < n; ++k) id = insert_one(id, pts[k], k + 1 == n);
+  return id;
+}
+
+// insert_after; with touch_new false the new node's segment (to id's old
+// next) is not boxed: the caller inserts after the new node next, and that
+// boxes its segment as it ends up.  Chunk boxes only need to hold the
+// segments when the tree is next read (nothing reads it in between; a split
+// boxes its halves exactly), and no result depends on a box beyond that:
+// every query tests the segments exactly and its users follow sets or keys.
+IceEdge::NodeId IceEdge::insert_one(NodeId id, const Vec2& p, bool touch_new) {
   const NodeId n = alloc(p);
   const NodeId nx = nodes_[id].next;
   nodes_[n].prev = id;
@@ -347,7 +362,7 @@ IceEdge::NodeId IceEdge::insert_after(NodeId id, const Vec2& p) {
   nodes_[n].chunk = c;
   ++index_->chunks[c].count;
   touch(id);
-  touch(n);
+  if (touch_new) touch(n);
   if (index_->chunks[c].count > kChunkSplit) {
     // split the chunk in two halves, each boxed exactly (plus the fat)
     Index::Chunk& a = index_->chunks[c];
@@ -421,6 +436,22 @@ void IceEdge::erase(NodeId id) {
   key_pending_.push_back(nodes_[id].key);
   touch(pv);
   log_edit(id);
+}
+
+void IceEdge::erase_nodes(const std::vector<NodeId>& ids) {
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const NodeId id = ids[k];
+    assert(alive(id) && id != head_ && id != tail_);
+    const NodeId pv = nodes_[id].prev;
+    unlink(id);
+    pending_free_.push_back(id);
+    key_pending_.push_back(nodes_[id].key);
+    // pv's segment is boxed when the run ends (the next id is not pv's next
+    // now); inside a run the next erase() would replace it (insert_one's
+    // comment: nothing reads the boxes in between)
+    if (k + 1 == ids.size() || ids[k + 1] != nodes_[pv].next) touch(pv);
+    log_edit(id);
+  }
 }
 
 void IceEdge::move(NodeId id, const Vec2& p) {

@@ -108,9 +108,18 @@ class IceEdge {
 
   // -- editing (used by the break/clear commit) --------------------------
   NodeId insert_after(NodeId id, const Vec2& p);
+  /// Inserts pts[0 .. n) after id, in order: insert_after(id, pts[0]), then
+  /// after each new node (the same nodes, ids, keys and edit log).  Each new
+  /// segment is boxed once, not also the one to id's old next that the next
+  /// insertion replaces.  Returns the last new node (id when n == 0).
+  NodeId insert_run_after(NodeId id, const Vec2* pts, std::size_t n);
   /// Removes a node that is neither head nor tail; its id becomes free after
   /// release_freed().
   void erase(NodeId id);
+  /// erase() of each of ids in order (the same list, freed ids, keys and
+  /// edit log).  The segment left before a run of consecutive erased nodes
+  /// is boxed once, when the whole run is gone.
+  void erase_nodes(const std::vector<NodeId>& ids);
   void move(NodeId id, const Vec2& p);
   void release_freed();
 
@@ -135,6 +144,7 @@ class IceEdge {
   };
   struct Index;  // the btDbvt trees and the chunks, hidden from users of the header
   NodeId alloc(const Vec2& p);
+  NodeId insert_one(NodeId id, const Vec2& p, bool touch_new);
   void free_node(NodeId id, bool keep_key_for_reuse);
   void touch(NodeId id);         // segment id -> next(id) changed
   void unlink(NodeId id);        // out of the list and its chunk
