@@ -228,6 +228,52 @@ void integrate_split(const Hull& hull, const AreaLaw& law, const Vec2& q0, const
   integrate_piece(hull, law, m, q1, j1, za);
 }
 
+// integrate_split(q0, q1, j0, j1, 0) from the zone's loop, which has the
+// ends' s and depth on their segments already (s0, d0: q0 on j0; s1, d1: q1
+// on j1).  Its common case, a crossing of the bisector between neighbouring
+// segments, is done here with them, and with the crossing's and the node's
+// s and depth on each segment computed once for the two pieces that share
+// them (the same expressions as integrate_piece_inline's, the same pieces
+// in the same order: the same values); any other case goes to
+// integrate_split.
+void integrate_split_from(const Hull& hull, const AreaLaw& law, const Vec2& q0, double s0, double d0,
+                          const Vec2& q1, double s1, double d1, std::size_t j0, std::size_t j1,
+                          ZoneAccumulator& za) {
+  const std::size_t n = hull.size();
+  std::size_t shared = n;  // node between adjacent segments
+  if (j1 == (j0 + 1) % n) shared = j1;
+  else if (j0 == (j1 + 1) % n) shared = j0;
+  if (shared != n) {
+    const Vec2& p = hull.node(shared);
+    const Vec2& bis = hull.bisector(shared);
+    const Vec2 dq = q1 - q0;
+    const double den = cross(bis, dq);
+    if (std::abs(den) > 1e-300) {
+      const double t = cross(bis, p - q0) / den;
+      if (t >= 0 && t <= 1) {
+        const Vec2 m = q0 + t * dq;
+        // s and depth of a point on segment j (integrate_piece_inline's)
+        const auto at = [&](const Vec2& q, std::size_t j, double& s, double& d) {
+          const HullSegment& sg = hull.segment(j);
+          s = (q - sg.a).dot(sg.t);
+          d = std::max(0.0, -(q - sg.a).dot(sg.n));
+        };
+        double sm, dm, sp, dp;
+        at(m, j0, sm, dm);
+        at(p, j0, sp, dp);
+        accumulate_piece(hull, law, s0, d0, sm, dm, j0, za);   // q0 -> m
+        accumulate_piece(hull, law, sm, dm, sp, dp, j0, za);   // m -> p
+        at(p, j1, sp, dp);
+        at(m, j1, sm, dm);
+        accumulate_piece(hull, law, sp, dp, sm, dm, j1, za);   // p -> m
+        accumulate_piece(hull, law, sm, dm, s1, d1, j1, za);   // m -> q1
+        return;
+      }
+    }
+  }
+  integrate_split(hull, law, q0, q1, j0, j1, 0, za);
+}
+
 // j: the segment nearest to p_B
 double normal_velocity_at(const Hull& hull, const Vec2& p_B, std::size_t j, const Twist2& nu,
                           const Vec2& v_ice_B) {
@@ -338,9 +384,11 @@ double sector_width(const Vec2& forward, const Vec2& backward) {
 double sector_part_in_front(const Vec2& forward, double width, const Vec2& front) {
   constexpr double pi = std::numbers::pi;
   const double start = std::atan2(cross(front, forward), front.dot(forward));   // (-pi, pi]
-  // overlap of [start, start + width] with [-pi/2, pi/2] + 2 pi k
+  // overlap of [start, start + width] with [-pi/2, pi/2] + 2 pi k (k = -1,
+  // [-5 pi/2, -3 pi/2], lies below start >= -pi: it never overlaps, and its
+  // test is left out)
   double overlap = 0;
-  for (int k = -1; k <= 1; ++k) {
+  for (int k = 0; k <= 1; ++k) {
     const double lo = std::max(start, -0.5 * pi + 2 * pi * k);
     const double hi = std::min(start + width, 0.5 * pi + 2 * pi * k);
     if (hi > lo) overlap += hi - lo;
@@ -489,7 +537,7 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
       if (j == j_prev)   // (integrate_split's first case, without the call)
         accumulate_piece(hull, law, s_prev, d_prev, s, d, j, za);
       else
-        integrate_split(hull, law, path[k_prev], path[k], j_prev, j, 0, za);
+        integrate_split_from(hull, law, path[k_prev], s_prev, d_prev, path[k], s, d, j_prev, j, za);
       j_prev = j;
       arc_prev = arc;
       k_prev = k;
