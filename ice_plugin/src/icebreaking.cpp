@@ -443,8 +443,15 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
   };
   const IceProperties& mean_ice = model.ice;
   const bool uniform = model.conditions.uniform();
-  const Vec2 v_ice_B = pose.rotate_to_body(ice_velocity_E);
+  // varying ice: the means with a zone's local thickness and strengths
+  // (its other fields are the means'; copied once an evaluation)
+  IceProperties varied_ice;
+  if (!uniform) varied_ice = mean_ice;
+  // (the heading's cosine and sine once an evaluation: PoseFrame's
+  // arithmetic is Pose2's term for term, the same bits; Pose2's rotations
+  // took a sincos each, one a zone)
   const PoseFrame fr(pose);
+  const Vec2 v_ice_B = fr.rotate_to_body(ice_velocity_E);
   out.tau = Vec3::Zero();
   out.area = 0;
   out.zones.resize(contacts.zones.size());
@@ -479,15 +486,16 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
     // the middle node jumped by a node spacing instead, and with it the
     // crushing force by the field's change over that spacing.
     const IceEdge::NodeId centre = zone.nodes[zone.nodes.size() / 2];
-    IceProperties ice = mean_ice;
+    // (the means themselves in uniform ice: not copied for every zone)
     double char_length = model.char_length;
     if (!uniform) {
-      const LocalIce local = model.conditions.at(pose.to_earth(path_middle(zone.path_B)));
-      ice.thickness *= local.thickness;
-      ice.flexural_strength *= local.flexural_strength;
-      ice.crushing_strength *= local.crushing_strength;
+      const LocalIce local = model.conditions.at(fr.to_earth(path_middle(zone.path_B)));
+      varied_ice.thickness = mean_ice.thickness * local.thickness;
+      varied_ice.flexural_strength = mean_ice.flexural_strength * local.flexural_strength;
+      varied_ice.crushing_strength = mean_ice.crushing_strength * local.crushing_strength;
       char_length *= std::pow(local.thickness, 0.75);   // Eq. 2: l ~ h^(3/4)
     }
+    const IceProperties& ice = uniform ? mean_ice : varied_ice;
     zl.thickness = ice.thickness;
     const AreaLaw law{ice.thickness, ice.min_ramp_depth};
     // The path runs with s decreasing along the waterline.  Where crushed
@@ -546,10 +554,16 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
     }
 
     Vec2 normal_sum_B(0, 0);   // sum of Fcr n over the zone: where the zone pushes
+    // (each segment's load built in a local and appended whole, the zone's
+    // sums kept in locals: stores into the vector's memory no longer make
+    // the compiler reload the inputs and the sums; the same operations in
+    // the same order)
+    double zone_area = 0, zone_crushing = 0, zone_vertical = 0, zone_moment = 0;
+    Vec2 zone_force_B(0, 0);
     za.for_each([&](const SegmentAccumulator& a) {
       if (a.area <= 0) return;
       const HullSegment& sg = hull.segment(a.segment);
-      SegmentLoad& sl = zl.segments.emplace_back();   // (built in place: no copy)
+      SegmentLoad sl;
       sl.segment = a.segment;
       sl.area = a.area;
       sl.depth = a.depth;
@@ -572,12 +586,18 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
       sl.vertical = sl.crushing * sg.cos_phi - sl.friction_v * sg.sin_phi;    // Eq. 9
       sl.force_B = -sl.horizontal * sg.n - sl.friction_h * sg.t;
       normal_sum_B += sl.crushing * sg.n;
-      zl.area += sl.area;
-      zl.crushing += sl.crushing;
-      zl.vertical += sl.vertical;
-      zl.force_B += sl.force_B;
-      zl.moment += cross(sl.point_B, sl.force_B);
+      zone_area += sl.area;
+      zone_crushing += sl.crushing;
+      zone_vertical += sl.vertical;
+      zone_force_B += sl.force_B;
+      zone_moment += cross(sl.point_B, sl.force_B);
+      zl.segments.push_back(sl);
     });
+    zl.area = zone_area;
+    zl.crushing = zone_crushing;
+    zl.vertical = zone_vertical;
+    zl.force_B = zone_force_B;
+    zl.moment = zone_moment;
 
     // wedge: icebreaking radius at the first and last contact nodes (Eq. 1)
     const Vec2 first_B = fr.to_body(edge.position(zone.nodes.front()));
@@ -598,7 +618,8 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
     Vec2 front_B = normal_sum_B;
     if (front_B.squaredNorm() <= 0)
       front_B = hull.segment(nearest(fr.to_body(edge.position(centre)), centre, 2 * kz)).n;
-    const Vec2 front_E = pose.rotate_to_earth(front_B.normalized());
+    const Vec2 front_u = front_B.normalized();   // (Pose2::rotate_to_earth with fr's cosine and sine)
+    const Vec2 front_E(fr.c * front_u.x() - fr.s * front_u.y(), fr.s * front_u.x() + fr.c * front_u.y());
     // (opening_angle_in_front, through the memo when there is one)
     const double radius = 0.5 * (zl.radius_first + zl.radius_last);
     if (memo) {
