@@ -228,6 +228,52 @@ void integrate_split(const Hull& hull, const AreaLaw& law, const Vec2& q0, const
   integrate_piece(hull, law, m, q1, j1, za);
 }
 
+// integrate_split(q0, q1, j0, j1, 0) from the zone's loop, which has the
+// ends' s and depth on their segments already (s0, d0: q0 on j0; s1, d1: q1
+// on j1).  Its common case, a crossing of the bisector between neighbouring
+// segments, is done here with them, and with the crossing's and the node's
+// s and depth on each segment computed once for the two pieces that share
+// them (the same expressions as integrate_piece_inline's, the same pieces
+// in the same order: the same values); any other case goes to
+// integrate_split.
+void integrate_split_from(const Hull& hull, const AreaLaw& law, const Vec2& q0, double s0, double d0,
+                          const Vec2& q1, double s1, double d1, std::size_t j0, std::size_t j1,
+                          ZoneAccumulator& za) {
+  const std::size_t n = hull.size();
+  std::size_t shared = n;  // node between adjacent segments
+  if (j1 == (j0 + 1) % n) shared = j1;
+  else if (j0 == (j1 + 1) % n) shared = j0;
+  if (shared != n) {
+    const Vec2& p = hull.node(shared);
+    const Vec2& bis = hull.bisector(shared);
+    const Vec2 dq = q1 - q0;
+    const double den = cross(bis, dq);
+    if (std::abs(den) > 1e-300) {
+      const double t = cross(bis, p - q0) / den;
+      if (t >= 0 && t <= 1) {
+        const Vec2 m = q0 + t * dq;
+        // s and depth of a point on segment j (integrate_piece_inline's)
+        const auto at = [&](const Vec2& q, std::size_t j, double& s, double& d) {
+          const HullSegment& sg = hull.segment(j);
+          s = (q - sg.a).dot(sg.t);
+          d = std::max(0.0, -(q - sg.a).dot(sg.n));
+        };
+        double sm, dm, sp, dp;
+        at(m, j0, sm, dm);
+        at(p, j0, sp, dp);
+        accumulate_piece(hull, law, s0, d0, sm, dm, j0, za);   // q0 -> m
+        accumulate_piece(hull, law, sm, dm, sp, dp, j0, za);   // m -> p
+        at(p, j1, sp, dp);
+        at(m, j1, sm, dm);
+        accumulate_piece(hull, law, sp, dp, sm, dm, j1, za);   // p -> m
+        accumulate_piece(hull, law, sm, dm, s1, d1, j1, za);   // m -> q1
+        return;
+      }
+    }
+  }
+  integrate_split(hull, law, q0, q1, j0, j1, 0, za);
+}
+
 // j: the segment nearest to p_B
 double normal_velocity_at(const Hull& hull, const Vec2& p_B, std::size_t j, const Twist2& nu,
                           const Vec2& v_ice_B) {
@@ -338,9 +384,11 @@ double sector_width(const Vec2& forward, const Vec2& backward) {
 double sector_part_in_front(const Vec2& forward, double width, const Vec2& front) {
   constexpr double pi = std::numbers::pi;
   const double start = std::atan2(cross(front, forward), front.dot(forward));   // (-pi, pi]
-  // overlap of [start, start + width] with [-pi/2, pi/2] + 2 pi k
+  // overlap of [start, start + width] with [-pi/2, pi/2] + 2 pi k (k = -1,
+  // [-5 pi/2, -3 pi/2], lies below start >= -pi: it never overlaps, and its
+  // test is left out)
   double overlap = 0;
-  for (int k = -1; k <= 1; ++k) {
+  for (int k = 0; k <= 1; ++k) {
     const double lo = std::max(start, -0.5 * pi + 2 * pi * k);
     const double hi = std::min(start + width, 0.5 * pi + 2 * pi * k);
     if (hi > lo) overlap += hi - lo;
@@ -395,8 +443,15 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
   };
   const IceProperties& mean_ice = model.ice;
   const bool uniform = model.conditions.uniform();
-  const Vec2 v_ice_B = pose.rotate_to_body(ice_velocity_E);
+  // varying ice: the means with a zone's local thickness and strengths
+  // (its other fields are the means'; copied once an evaluation)
+  IceProperties varied_ice;
+  if (!uniform) varied_ice = mean_ice;
+  // (the heading's cosine and sine once an evaluation: PoseFrame's
+  // arithmetic is Pose2's term for term, the same bits; Pose2's rotations
+  // took a sincos each, one a zone)
   const PoseFrame fr(pose);
+  const Vec2 v_ice_B = fr.rotate_to_body(ice_velocity_E);
   out.tau = Vec3::Zero();
   out.area = 0;
   out.zones.resize(contacts.zones.size());
@@ -431,15 +486,16 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
     // the middle node jumped by a node spacing instead, and with it the
     // crushing force by the field's change over that spacing.
     const IceEdge::NodeId centre = zone.nodes[zone.nodes.size() / 2];
-    IceProperties ice = mean_ice;
+    // (the means themselves in uniform ice: not copied for every zone)
     double char_length = model.char_length;
     if (!uniform) {
-      const LocalIce local = model.conditions.at(pose.to_earth(path_middle(zone.path_B)));
-      ice.thickness *= local.thickness;
-      ice.flexural_strength *= local.flexural_strength;
-      ice.crushing_strength *= local.crushing_strength;
+      const LocalIce local = model.conditions.at(fr.to_earth(path_middle(zone.path_B)));
+      varied_ice.thickness = mean_ice.thickness * local.thickness;
+      varied_ice.flexural_strength = mean_ice.flexural_strength * local.flexural_strength;
+      varied_ice.crushing_strength = mean_ice.crushing_strength * local.crushing_strength;
       char_length *= std::pow(local.thickness, 0.75);   // Eq. 2: l ~ h^(3/4)
     }
+    const IceProperties& ice = uniform ? mean_ice : varied_ice;
     zl.thickness = ice.thickness;
     const AreaLaw law{ice.thickness, ice.min_ramp_depth};
     // The path runs with s decreasing along the waterline.  Where crushed
@@ -489,7 +545,7 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
       if (j == j_prev)   // (integrate_split's first case, without the call)
         accumulate_piece(hull, law, s_prev, d_prev, s, d, j, za);
       else
-        integrate_split(hull, law, path[k_prev], path[k], j_prev, j, 0, za);
+        integrate_split_from(hull, law, path[k_prev], s_prev, d_prev, path[k], s, d, j_prev, j, za);
       j_prev = j;
       arc_prev = arc;
       k_prev = k;
@@ -498,10 +554,16 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
     }
 
     Vec2 normal_sum_B(0, 0);   // sum of Fcr n over the zone: where the zone pushes
+    // (each segment's load built in a local and appended whole, the zone's
+    // sums kept in locals: stores into the vector's memory no longer make
+    // the compiler reload the inputs and the sums; the same operations in
+    // the same order)
+    double zone_area = 0, zone_crushing = 0, zone_vertical = 0, zone_moment = 0;
+    Vec2 zone_force_B(0, 0);
     za.for_each([&](const SegmentAccumulator& a) {
       if (a.area <= 0) return;
       const HullSegment& sg = hull.segment(a.segment);
-      SegmentLoad& sl = zl.segments.emplace_back();   // (built in place: no copy)
+      SegmentLoad sl;
       sl.segment = a.segment;
       sl.area = a.area;
       sl.depth = a.depth;
@@ -524,12 +586,18 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
       sl.vertical = sl.crushing * sg.cos_phi - sl.friction_v * sg.sin_phi;    // Eq. 9
       sl.force_B = -sl.horizontal * sg.n - sl.friction_h * sg.t;
       normal_sum_B += sl.crushing * sg.n;
-      zl.area += sl.area;
-      zl.crushing += sl.crushing;
-      zl.vertical += sl.vertical;
-      zl.force_B += sl.force_B;
-      zl.moment += cross(sl.point_B, sl.force_B);
+      zone_area += sl.area;
+      zone_crushing += sl.crushing;
+      zone_vertical += sl.vertical;
+      zone_force_B += sl.force_B;
+      zone_moment += cross(sl.point_B, sl.force_B);
+      zl.segments.push_back(sl);
     });
+    zl.area = zone_area;
+    zl.crushing = zone_crushing;
+    zl.vertical = zone_vertical;
+    zl.force_B = zone_force_B;
+    zl.moment = zone_moment;
 
     // wedge: icebreaking radius at the first and last contact nodes (Eq. 1)
     const Vec2 first_B = fr.to_body(edge.position(zone.nodes.front()));
@@ -550,7 +618,8 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
     Vec2 front_B = normal_sum_B;
     if (front_B.squaredNorm() <= 0)
       front_B = hull.segment(nearest(fr.to_body(edge.position(centre)), centre, 2 * kz)).n;
-    const Vec2 front_E = pose.rotate_to_earth(front_B.normalized());
+    const Vec2 front_u = front_B.normalized();   // (Pose2::rotate_to_earth with fr's cosine and sine)
+    const Vec2 front_E(fr.c * front_u.x() - fr.s * front_u.y(), fr.s * front_u.x() + fr.c * front_u.y());
     // (opening_angle_in_front, through the memo when there is one)
     const double radius = 0.5 * (zl.radius_first + zl.radius_last);
     if (memo) {
