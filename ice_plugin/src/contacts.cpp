@@ -124,8 +124,10 @@ std::uint32_t ContactCache::next_visit() {
   return visit_stamp_;
 }
 
-bool ContactCache::classify(const IceEdge& edge, const Hull& hull, IceEdge::NodeId id, double& d,
-                            bool& in) const {
+// The box and grid rejections are inline (they answer most of rebuild()'s
+// calls); the rest is classify_near's.
+inline bool ContactCache::classify(const IceEdge& edge, const Hull& hull, IceEdge::NodeId id,
+                                   double& d, bool& in) const {
   const Vec2 p = ref_frame_.to_body(edge.position(id));
   // distance to the hull's box first: most nodes are farther than M
   const Box2& hb = hull.bounds();
@@ -135,6 +137,10 @@ bool ContactCache::classify(const IceEdge& edge, const Hull& hull, IceEdge::Node
   // then the grid's bound: most of the rest (the channel walls) are farther
   // than M from the waterline too, on the outside
   if (hull.outside_by_more_than(p, margin_)) return false;
+  return classify_near(hull, p, d, in);
+}
+
+bool ContactCache::classify_near(const Hull& hull, const Vec2& p, double& d, bool& in) const {
   const std::size_t j = hull.nearest_segment(p, &d);
   // the side, from the pseudonormal at the nearest point (the outward
   // normal of the segment, or the bisector at a node), where it is
@@ -215,10 +221,38 @@ void ContactCache::rebuild(const IceEdge& edge, const Hull& hull, const Pose2& p
     consider(id);
     if (edge.next(id) != IceEdge::kNone) consider(edge.next(id));
   }
-  auto by_d = [](const Entry& a, const Entry& b) { return a.d != b.d ? a.d < b.d : a.id < b.id; };
-  std::sort(near_.begin(), near_.end(), by_d);
+  sort_near();
   valid_ = true;
   ++rebuilds_;
+}
+
+// near_ in (d, id) order, which is total (one entry per node): the order
+// std::sort gave.  A counting pass puts the entries into kBuckets buckets of
+// d (-1, on the waterline, in the first; bucket(d) does not decrease with d,
+// so an entry of a later bucket has the larger d), in order of bucket;
+// insertion then sorts each bucket, never moving an entry past its bucket's
+// start.  About 4 entries a bucket: far fewer comparisons than std::sort.
+void ContactCache::sort_near() {
+  constexpr std::size_t kBuckets = 64;
+  const double scale = static_cast<double>(kBuckets) / margin_;
+  auto bucket = [&](double d) -> std::size_t {
+    if (!(d > 0)) return 0;
+    const double b = d * scale;
+    return b < static_cast<double>(kBuckets - 1) ? static_cast<std::size_t>(b) : kBuckets - 1;
+  };
+  std::array<std::uint32_t, kBuckets + 1> start{};
+  for (const Entry& e : near_) ++start[bucket(e.d) + 1];
+  for (std::size_t b = 0; b < kBuckets; ++b) start[b + 1] += start[b];
+  sort_buf_.resize(near_.size());
+  for (const Entry& e : near_) sort_buf_[start[bucket(e.d)]++] = e;
+  auto by_d = [](const Entry& a, const Entry& b) { return a.d != b.d ? a.d < b.d : a.id < b.id; };
+  for (std::size_t k = 1; k < sort_buf_.size(); ++k) {
+    const Entry e = sort_buf_[k];
+    std::size_t at = k;
+    for (; at > 0 && by_d(e, sort_buf_[at - 1]); --at) sort_buf_[at] = sort_buf_[at - 1];
+    sort_buf_[at] = e;
+  }
+  near_.swap(sort_buf_);
 }
 
 ContactSet find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose,

@@ -254,17 +254,23 @@ void IceEdge::query_segments_unsorted(const Box2& box, std::vector<NodeId>& out)
     std::vector<NodeId>* out;
     void Process(const btDbvtNode* leaf) override {
       const Index::Chunk& c = edge->index_->chunks[of_data(leaf->data)];
+      // (the same test as ever, on locals: the pushes below cannot alias
+      // them, so a segment's end b is read once and is the next one's a)
+      const Node* nodes = edge->nodes_.data();
+      const double xlo = box.lo.x(), xhi = box.hi.x(), ylo = box.lo.y(), yhi = box.hi.y();
       NodeId id = c.first;
-      for (std::uint32_t k = 0; k < c.count; ++k, id = edge->nodes_[id].next) {
-        const NodeId nx = edge->nodes_[id].next;
-        if (nx == kNone) continue;
-        const Vec2& a = edge->nodes_[id].p;
-        const Vec2& b = edge->nodes_[nx].p;
-        if (std::min(a.x(), b.x()) - kLeafMargin <= box.hi.x() &&
-            std::max(a.x(), b.x()) + kLeafMargin >= box.lo.x() &&
-            std::min(a.y(), b.y()) - kLeafMargin <= box.hi.y() &&
-            std::max(a.y(), b.y()) + kLeafMargin >= box.lo.y())
+      if (c.count == 0) return;
+      double ax = nodes[id].p.x(), ay = nodes[id].p.y();
+      for (std::uint32_t k = 0; k < c.count; ++k) {
+        const NodeId nx = nodes[id].next;
+        if (nx == kNone) break;   // the tail: the last node of its chunk (chunks are runs)
+        const double bx = nodes[nx].p.x(), by = nodes[nx].p.y();
+        if (std::min(ax, bx) - kLeafMargin <= xhi && std::max(ax, bx) + kLeafMargin >= xlo &&
+            std::min(ay, by) - kLeafMargin <= yhi && std::max(ay, by) + kLeafMargin >= ylo)
           out->push_back(id);
+        id = nx;
+        ax = bx;
+        ay = by;
       }
     }
   } c;

@@ -109,6 +109,9 @@ class ContactCache {
   double bound(const Pose2& pose) const;
   // distance to the waterline and side at the rebuild's pose; false: farther out than M
   bool classify(const IceEdge& edge, const Hull& hull, IceEdge::NodeId id, double& d, bool& in) const;
+  // classify past the box and the grid, at body position p
+  bool classify_near(const Hull& hull, const Vec2& p, double& d, bool& in) const;
+  void sort_near();   // near_ by (d, id)
   struct Entry { double d; IceEdge::NodeId id; std::uint32_t gen; };
   double margin_, rho_ = 0;
   bool valid_ = false;
@@ -132,6 +135,7 @@ class ContactCache {
   std::uint64_t seen_ = 0;             // edits read from the edge's log
   std::size_t stale_ = 0;              // stale entries in the lists
   std::vector<IceEdge::NodeId> segments_, inside_, edited_;
+  std::vector<Entry> sort_buf_;        // sort_near's scratch
   long rebuilds_ = 0, tested_ = 0, reordered_ = 0;
   void grow(std::size_t pool);
   std::uint32_t next_visit();
