@@ -191,10 +191,12 @@ void ContactCache::follow(const IceEdge& edge, const Hull& hull) {
   if (stale_ > 512 || added_.size() > 512) valid_ = false;
 }
 
-double ContactCache::bound(const Pose2& p) const {
-  const double move = std::hypot(p.x - ref_.x, p.y - ref_.y);
-  return move + std::abs(p.psi - ref_.psi) * (rho_ + move) + kCacheSlack;
+double ContactCache::moved(const Pose2& a, const Pose2& b, double rho) {
+  const double move = std::hypot(a.x - b.x, a.y - b.y);
+  return move + std::abs(a.psi - b.psi) * (rho + move);
 }
+
+double ContactCache::bound(const Pose2& p) const { return moved(p, ref_, rho_) + kCacheSlack; }
 
 void ContactCache::rebuild(const IceEdge& edge, const Hull& hull, const Pose2& pose) {
   near_.clear();
@@ -295,10 +297,7 @@ void find_contacts(const IceEdge& edge, const Hull& hull, const Pose2& pose, Con
   // the slack allowed for rounding.
   if (cache.last_ok_ && cache.last_edge_ == edge.uid() && cache.last_edits_ == edge.edit_count() &&
       cache.last_hull_ == hull.uid() && cache.last_rebuilds_ == cache.rebuilds_) {
-    const Pose2& q = cache.last_pose_;
-    const double move = std::hypot(pose.x - q.x, pose.y - q.y);
-    const double mu = move + std::abs(pose.psi - q.psi) * (cache.rho_ + cache.margin_ + move);
-    if (mu < 0.5 * cache.last_slack_) {
+    if (ContactCache::moved(pose, cache.last_pose_, cache.rho_ + cache.margin_) < 0.5 * cache.last_slack_) {
       inside.assign(cache.sorted_.begin(), cache.sorted_.end());
       out.candidates = 0;
       ++cache.repeated_;

@@ -358,7 +358,7 @@ bool Hull::contains(const Vec2& p) const {
   // beyond a supporting line by more than the tolerance (and the rounding
   // of the product): outside, as the parity below would find
   double e;
-  if (beyond_support(p, static_cast<std::size_t>(c), kBoundaryTol + 1e-9 * (1.0 + radius_ + std::abs(p.x()) + std::abs(p.y())), e))
+  if (beyond_support(p, static_cast<std::size_t>(c), kBoundaryTol + rounding_slack(p), e))
     return false;
   // near the waterline: contains_scan's parity over the band's segments, and
   // its distance test only when inside: the nearest segment (in the cell's
@@ -389,7 +389,7 @@ bool Hull::band_parity(const Vec2& p) const {
 bool Hull::contains_search(const Vec2& p, ContainsMemo& m) const {
   // the distances below are computed within far less than 1e-9 m per metre
   // of coordinates: the allowance covers their rounding
-  const double slack = 1e-9 * (1.0 + radius_ + std::abs(p.x()) + std::abs(p.y()));
+  const double slack = rounding_slack(p);
   // contains()'s quick answers first, remembered too: outside the box, a
   // point keeps the answer while it stays outside (it moves by less than
   // how far it is beyond one of the box's sides); in a cell that is surely
@@ -509,7 +509,7 @@ std::size_t Hull::nearest_segment_search(const Vec2& p, NearestMemo& m) const {
   }
   // the distances are computed within far less than 1e-9 m per metre of
   // coordinates: the allowance covers their rounding and the motion's
-  const double slack = 1e-9 * (1.0 + radius_ + std::abs(p.x()) + std::abs(p.y()));
+  const double slack = rounding_slack(p);
   m.p = p;
   m.cell = c;
   // the second nearest of all segments: of the cell's candidates, or one

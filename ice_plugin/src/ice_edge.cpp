@@ -434,29 +434,27 @@ void IceEdge::unlink(NodeId id) {
   --live_;
 }
 
-void IceEdge::erase(NodeId id) {
+void IceEdge::erase(NodeId id) { erase_one(id, true); }
+
+// erase; with touch_prev false the segment left before id is not boxed:
+// the caller erases its new next too (erase_nodes), and that boxes it
+void IceEdge::erase_one(NodeId id, bool touch_prev) {
   assert(alive(id) && id != head_ && id != tail_);
   const NodeId pv = nodes_[id].prev;
   unlink(id);
   pending_free_.push_back(id);
   key_pending_.push_back(nodes_[id].key);
-  touch(pv);
+  if (touch_prev) touch(pv);
   log_edit(id);
 }
 
 void IceEdge::erase_nodes(const std::vector<NodeId>& ids) {
   for (std::size_t k = 0; k < ids.size(); ++k) {
-    const NodeId id = ids[k];
-    assert(alive(id) && id != head_ && id != tail_);
-    const NodeId pv = nodes_[id].prev;
-    unlink(id);
-    pending_free_.push_back(id);
-    key_pending_.push_back(nodes_[id].key);
-    // pv's segment is boxed when the run ends (the next id is not pv's next
-    // now); inside a run the next erase() would replace it (insert_one's
-    // comment: nothing reads the boxes in between)
-    if (k + 1 == ids.size() || ids[k + 1] != nodes_[pv].next) touch(pv);
-    log_edit(id);
+    // the segment before ids[k] is boxed when the run ends (the next id is
+    // not the one after ids[k]); inside a run the next erase would replace
+    // it (insert_one's comment: nothing reads the boxes in between)
+    const NodeId after = nodes_[ids[k]].next;
+    erase_one(ids[k], k + 1 == ids.size() || ids[k + 1] != after);
   }
 }
 

@@ -135,6 +135,50 @@ struct AreaLaw { double h, ramp; };
   integrate_piece_inline(hull, law, q0, q1, j, za);
 }
 
+// s along segment j and depth (max(0, -(q - a) . n)) of the point q: the
+// expressions of integrate_piece_inline (the same values)
+inline void on_segment(const Hull& hull, const Vec2& q, std::size_t j, double& s, double& d) {
+  const HullSegment& sg = hull.segment(j);
+  s = (q - sg.a).dot(sg.t);
+  d = std::max(0.0, -(q - sg.a).dot(sg.n));
+}
+
+// integrate_split's common case: the piece q0 -> q1 (s0, d0 of q0 on j0;
+// s1, d1 of q1 on j1) crosses the bisector of the node P that neighbouring
+// segments j0 and j1 share, at m: j0 gets q0 -> m -> P, j1 P -> m -> q1,
+// each point's s and depth on a segment computed once.  False (nothing
+// added) when j0 and j1 are not neighbours or the piece misses the bisector.
+bool split_at_bisector(const Hull& hull, const AreaLaw& law, const Vec2& q0, double s0, double d0,
+                       const Vec2& q1, double s1, double d1, std::size_t j0, std::size_t j1,
+                       ZoneAccumulator& za) {
+  const std::size_t n = hull.size();
+  std::size_t shared = n;  // node between adjacent segments
+  if (j1 == (j0 + 1) % n) shared = j1;
+  else if (j0 == (j1 + 1) % n) shared = j0;
+  if (shared == n) return false;
+  const Vec2& p = hull.node(shared);
+  const Vec2& bis = hull.bisector(shared);
+  const Vec2 dq = q1 - q0;
+  const double den = cross(bis, dq);
+  if (!(std::abs(den) > 1e-300)) return false;
+  const double t = cross(bis, p - q0) / den;
+  if (!(t >= 0 && t <= 1)) return false;
+  const Vec2 m = q0 + t * dq;
+  double sm, dm, sp, dp;
+  on_segment(hull, m, j0, sm, dm);
+  on_segment(hull, p, j0, sp, dp);
+  accumulate_piece(hull, law, s0, d0, sm, dm, j0, za);   // q0 -> m
+  accumulate_piece(hull, law, sm, dm, sp, dp, j0, za);   // m -> P
+  on_segment(hull, p, j1, sp, dp);
+  on_segment(hull, m, j1, sm, dm);
+  accumulate_piece(hull, law, sp, dp, sm, dm, j1, za);   // P -> m
+  accumulate_piece(hull, law, sm, dm, s1, d1, j1, za);   // m -> q1
+  return true;
+}
+
+void integrate_split_rest(const Hull& hull, const AreaLaw& law, const Vec2& q0, const Vec2& q1, std::size_t j0,
+                          std::size_t j1, int depth, ZoneAccumulator& za);
+
 // Splits the piece q0 -> q1 between the nearest-segment regions of the hull
 // at the node bisectors.  Where the path crosses the bisector of hull node P
 // at m, each side's region is closed along the bisector: m -> P for the
@@ -144,28 +188,19 @@ struct AreaLaw { double h, ramp; };
 // j0, j1: the nearest segments of q0 and q1 (Hull::nearest_segment).
 void integrate_split(const Hull& hull, const AreaLaw& law, const Vec2& q0, const Vec2& q1, std::size_t j0,
                      std::size_t j1, int depth, ZoneAccumulator& za) {
-  const std::size_t n = hull.size();
   if (j0 == j1) { integrate_piece_inline(hull, law, q0, q1, j0, za); return; }
-  std::size_t shared = n;  // node between adjacent segments
-  if (j1 == (j0 + 1) % n) shared = j1;
-  else if (j0 == (j1 + 1) % n) shared = j0;
-  if (shared != n) {
-    const Vec2& p = hull.node(shared);
-    const Vec2& bis = hull.bisector(shared);
-    const Vec2 dq = q1 - q0;
-    const double den = cross(bis, dq);
-    if (std::abs(den) > 1e-300) {
-      const double t = cross(bis, p - q0) / den;
-      if (t >= 0 && t <= 1) {
-        const Vec2 m = q0 + t * dq;
-        integrate_piece(hull, law, q0, m, j0, za);
-        integrate_piece(hull, law, m, p, j0, za);
-        integrate_piece(hull, law, p, m, j1, za);
-        integrate_piece(hull, law, m, q1, j1, za);
-        return;
-      }
-    }
-  }
+  double s0, d0, s1, d1;
+  on_segment(hull, q0, j0, s0, d0);
+  on_segment(hull, q1, j1, s1, d1);
+  if (!split_at_bisector(hull, law, q0, s0, d0, q1, s1, d1, j0, j1, za))
+    integrate_split_rest(hull, law, q0, q1, j0, j1, depth, za);
+}
+
+// integrate_split past its first two cases (the same segment, the
+// neighbours' bisector): halves the piece, or closes it by a fan
+void integrate_split_rest(const Hull& hull, const AreaLaw& law, const Vec2& q0, const Vec2& q1, std::size_t j0,
+                          std::size_t j1, int depth, ZoneAccumulator& za) {
+  const std::size_t n = hull.size();
   if (depth < 6) {
     const Vec2 m = 0.5 * (q0 + q1);
     const std::size_t jm = hull.nearest_segment(m);
@@ -226,52 +261,6 @@ void integrate_split(const Hull& hull, const AreaLaw& law, const Vec2& q0, const
     integrate_piece(hull, law, hull.node(j1), m, j1, za);
   }
   integrate_piece(hull, law, m, q1, j1, za);
-}
-
-// integrate_split(q0, q1, j0, j1, 0) from the zone's loop, which has the
-// ends' s and depth on their segments already (s0, d0: q0 on j0; s1, d1: q1
-// on j1).  Its common case, a crossing of the bisector between neighbouring
-// segments, is done here with them, and with the crossing's and the node's
-// s and depth on each segment computed once for the two pieces that share
-// them (the same expressions as integrate_piece_inline's, the same pieces
-// in the same order: the same values); any other case goes to
-// integrate_split.
-void integrate_split_from(const Hull& hull, const AreaLaw& law, const Vec2& q0, double s0, double d0,
-                          const Vec2& q1, double s1, double d1, std::size_t j0, std::size_t j1,
-                          ZoneAccumulator& za) {
-  const std::size_t n = hull.size();
-  std::size_t shared = n;  // node between adjacent segments
-  if (j1 == (j0 + 1) % n) shared = j1;
-  else if (j0 == (j1 + 1) % n) shared = j0;
-  if (shared != n) {
-    const Vec2& p = hull.node(shared);
-    const Vec2& bis = hull.bisector(shared);
-    const Vec2 dq = q1 - q0;
-    const double den = cross(bis, dq);
-    if (std::abs(den) > 1e-300) {
-      const double t = cross(bis, p - q0) / den;
-      if (t >= 0 && t <= 1) {
-        const Vec2 m = q0 + t * dq;
-        // s and depth of a point on segment j (integrate_piece_inline's)
-        const auto at = [&](const Vec2& q, std::size_t j, double& s, double& d) {
-          const HullSegment& sg = hull.segment(j);
-          s = (q - sg.a).dot(sg.t);
-          d = std::max(0.0, -(q - sg.a).dot(sg.n));
-        };
-        double sm, dm, sp, dp;
-        at(m, j0, sm, dm);
-        at(p, j0, sp, dp);
-        accumulate_piece(hull, law, s0, d0, sm, dm, j0, za);   // q0 -> m
-        accumulate_piece(hull, law, sm, dm, sp, dp, j0, za);   // m -> p
-        at(p, j1, sp, dp);
-        at(m, j1, sm, dm);
-        accumulate_piece(hull, law, sp, dp, sm, dm, j1, za);   // p -> m
-        accumulate_piece(hull, law, sm, dm, s1, d1, j1, za);   // m -> q1
-        return;
-      }
-    }
-  }
-  integrate_split(hull, law, q0, q1, j0, j1, 0, za);
 }
 
 // j: the segment nearest to p_B
@@ -545,7 +534,8 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
       if (j == j_prev)   // (integrate_split's first case, without the call)
         accumulate_piece(hull, law, s_prev, d_prev, s, d, j, za);
       else
-        integrate_split_from(hull, law, path[k_prev], s_prev, d_prev, path[k], s, d, j_prev, j, za);
+        if (!split_at_bisector(hull, law, path[k_prev], s_prev, d_prev, path[k], s, d, j_prev, j, za))
+          integrate_split_rest(hull, law, path[k_prev], path[k], j_prev, j, 0, za);
       j_prev = j;
       arc_prev = arc;
       k_prev = k;
@@ -618,8 +608,7 @@ void evaluate_icebreaking(const IceModel& model, const Hull& hull, const IceEdge
     Vec2 front_B = normal_sum_B;
     if (front_B.squaredNorm() <= 0)
       front_B = hull.segment(nearest(fr.to_body(edge.position(centre)), centre, 2 * kz)).n;
-    const Vec2 front_u = front_B.normalized();   // (Pose2::rotate_to_earth with fr's cosine and sine)
-    const Vec2 front_E(fr.c * front_u.x() - fr.s * front_u.y(), fr.s * front_u.x() + fr.c * front_u.y());
+    const Vec2 front_E = fr.rotate_to_earth(front_B.normalized());
     // (opening_angle_in_front, through the memo when there is one)
     const double radius = 0.5 * (zl.radius_first + zl.radius_last);
     if (memo) {

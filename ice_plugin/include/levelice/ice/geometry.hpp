@@ -59,6 +59,7 @@ struct PoseFrame {
     return {c * dx + s * dy, -s * dx + c * dy};
   }
   Vec2 rotate_to_body(const Vec2& v_E) const { return {c * v_E.x() + s * v_E.y(), -s * v_E.x() + c * v_E.y()}; }
+  Vec2 rotate_to_earth(const Vec2& v_B) const { return {c * v_B.x() - s * v_B.y(), s * v_B.x() + c * v_B.y()}; }
 };
 
 /// Ship velocity in B: surge u (m/s), sway v (m/s), yaw rate r (rad/s).

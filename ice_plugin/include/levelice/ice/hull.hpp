@@ -20,6 +20,7 @@
 
 #include "levelice/ice/geometry.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -78,8 +79,8 @@ class Hull {
   /// distance to the waterline.
   /// (The memo's test is inline; past it, contains_search out of line.)
   bool contains(const Vec2& p_B, ContainsMemo& memo) const {
-    if (memo.hull == uid_ && (p_B - memo.p).norm() < memo.radius) return memo.inside;
-    return contains_search(p_B, memo);
+    double slack;
+    return contains(p_B, memo, slack);
   }
   /// The same, and in `slack` how much farther p_B can move and keep the
   /// answer by the memo (its radius less the distance from its point).
@@ -204,6 +205,11 @@ class Hull {
   std::vector<double> support_eta_;
   // the certificate: true when p lies beyond cell k's supporting line by
   // more than `beyond` (its distance past the line, less eta, in `e`)
+  // the allowance for the rounding of distances at p (far less than 1e-9 m
+  // per metre of coordinates)
+  double rounding_slack(const Vec2& p) const {
+    return 1e-9 * (1.0 + radius_ + std::abs(p.x()) + std::abs(p.y()));
+  }
   bool beyond_support(const Vec2& p, std::size_t k, double beyond, double& e) const {
     const std::uint32_t j = grid_.support[k];
     if (j == kNoSupport) return false;

@@ -145,6 +145,7 @@ class IceEdge {
   struct Index;  // the btDbvt trees and the chunks, hidden from users of the header
   NodeId alloc(const Vec2& p);
   NodeId insert_one(NodeId id, const Vec2& p, bool touch_new);
+  void erase_one(NodeId id, bool touch_prev);
   void free_node(NodeId id, bool keep_key_for_reuse);
   void touch(NodeId id);         // segment id -> next(id) changed
   void unlink(NodeId id);        // out of the list and its chunk

@@ -108,6 +108,9 @@ class ContactCache {
   friend void find_contacts(const IceEdge&, const Hull&, const Pose2&, ContactCache&, ContactSet&);
   void rebuild(const IceEdge& edge, const Hull& hull, const Pose2& pose);
   double bound(const Pose2& pose) const;
+  // how far a point within rho of the origin moves in B between poses a and b
+  // (at most: the translation, and the turn over rho plus the translation)
+  static double moved(const Pose2& a, const Pose2& b, double rho);
   // distance to the waterline and side at the rebuild's pose; false: farther out than M
   bool classify(const IceEdge& edge, const Hull& hull, IceEdge::NodeId id, double& d, bool& in) const;
   // classify past the box and the grid, at body position p
